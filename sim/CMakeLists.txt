@@ -1,0 +1,17 @@
+# The DEM core. It links VTK's data-model and XML I/O modules only: no rendering.
+add_library(polygran_sim STATIC
+  geometry/polygon.cpp
+  geometry/overlap.cpp
+  contacts/linked_cells.cpp
+  forces/contact_force.cpp
+  core/world.cpp
+  core/state_hash.cpp
+)
+target_include_directories(polygran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(polygran_sim PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_options(polygran_sim PRIVATE ${POLYGRAN_WARNINGS})
+
+# The measurements of the draining crater and the VTK time series / checkpoints
+# list their own sources.
+add_subdirectory(analysis)
+add_subdirectory(io)

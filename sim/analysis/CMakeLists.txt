@@ -1,0 +1,1 @@
+# sources of sim/analysis (target_sources on polygran_sim)

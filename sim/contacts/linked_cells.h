@@ -1,0 +1,58 @@
+// Linked cells on bounding circles: the broad phase.
+//
+// Cells are squares of side at least the largest bounding diameter, so two
+// particles whose bounding circles overlap sit in the same or in neighbouring
+// cells. Building is a counting sort, O(N); a query visits 3 x 3 cells.
+#pragma once
+
+#include <vector>
+
+#include "geometry/vec2.h"
+
+namespace polygran {
+
+class LinkedCells {
+ public:
+  // Sorts the particles into cells covering their bounding box.
+  void build(const std::vector<Vec2>& position, double max_radius);
+
+  // Calls f(j) for every particle j > i whose bounding circle overlaps i's,
+  // in a fixed order (cells row by row, then particle index).
+  template <class F>
+  void for_each_neighbour(int i, const std::vector<Vec2>& position,
+                          const std::vector<double>& radius, F&& f) const {
+    const Vec2& x = position[i];
+    const int cx = cell_x(x), cy = cell_y(x);
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cy + dy;
+      if (y < 0 || y >= ny_) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int xx = cx + dx;
+        if (xx < 0 || xx >= nx_) continue;
+        const int c = y * nx_ + xx;
+        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const int j = cell_items_[k];
+          if (j <= i) continue;
+          const double reach = radius[i] + radius[j];
+          if ((position[j] - x).squaredNorm() < reach * reach) f(j);
+        }
+      }
+    }
+  }
+
+  int cell_count() const { return nx_ * ny_; }
+
+ private:
+  int cell_x(const Vec2& x) const { return static_cast<int>((x.x() - origin_.x()) / cell_size_); }
+  int cell_y(const Vec2& x) const { return static_cast<int>((x.y() - origin_.y()) / cell_size_); }
+
+  Vec2 origin_ = Vec2::Zero();
+  double cell_size_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> cell_start_;  // size nx*ny + 1
+  std::vector<int> cell_items_;  // particle indices, sorted by cell then index
+  std::vector<int> cell_of_;     // cell of each particle
+  std::vector<int> scratch_;     // fill cursors, kept to avoid reallocation
+};
+
+}  // namespace polygran

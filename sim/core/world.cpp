@@ -1,0 +1,380 @@
+#include "core/world.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "geometry/overlap.h"
+#include "geometry/polygon.h"
+#include "integration/velocity_verlet.h"
+
+namespace polygran {
+
+World::World(const WorldSettings& settings) : settings_(settings) {}
+
+int World::add_particle(const std::vector<Vec2>& corners, double density, const Vec2& velocity,
+                        double angular_velocity, int layer) {
+  const int index = particles_.size();
+  if (static_cast<int>(corners.size()) > kMaxCorners)
+    throw std::invalid_argument("particle " + std::to_string(index) + ": " +
+                                std::to_string(corners.size()) + " corners, at most " +
+                                std::to_string(kMaxCorners) + " are supported");
+  check_convex_ccw(corners, "particle " + std::to_string(index));
+  if (!(density > 0.0))
+    throw std::invalid_argument("particle " + std::to_string(index) + ": density must be positive");
+  const MassProperties m = mass_properties(corners, density);
+  Particles& p = particles_;
+  p.position.push_back(m.centroid);
+  p.angle.push_back(0.0);
+  p.velocity.push_back(velocity);
+  p.angular_velocity.push_back(angular_velocity);
+  p.force.push_back(Vec2::Zero());
+  p.torque.push_back(0.0);
+  p.mass.push_back(m.mass);
+  p.inv_mass.push_back(1.0 / m.mass);
+  p.inertia.push_back(m.inertia);
+  p.inv_inertia.push_back(1.0 / m.inertia);
+  p.area.push_back(m.area);
+  p.corner_begin.push_back(static_cast<int>(p.body_corners.size()));
+  p.corner_count.push_back(static_cast<int>(corners.size()));
+  double radius = 0.0;
+  for (const Vec2& c : corners) {
+    p.body_corners.push_back(c - m.centroid);
+    p.world_corners.push_back(c);
+    radius = std::max(radius, (c - m.centroid).norm());
+  }
+  p.radius.push_back(radius);
+  p.polar_angle.resize(p.body_corners.size());
+  polar_angles(p.body_corners.data() + p.corner_begin.back(), p.corner_count.back(),
+               Vec2::Zero(), p.polar_angle.data() + p.corner_begin.back());
+  max_radius_ = std::max(max_radius_, radius);
+  info_.id.push_back(index);
+  info_.layer.push_back(layer);
+  forces_valid_ = false;
+  return index;
+}
+
+int World::add_wall(const std::string& name, const std::vector<Vec2>& corners) {
+  if (static_cast<int>(corners.size()) > kMaxCorners)
+    throw std::invalid_argument("wall '" + name + "': too many corners");
+  check_convex_ccw(corners, "wall '" + name + "'");
+  Wall w;
+  w.name = name;
+  w.corners = corners;
+  w.centre = mass_properties(corners, 1.0).centroid;
+  w.box_min = w.box_max = corners[0];
+  for (const Vec2& c : corners) {
+    w.radius = std::max(w.radius, (c - w.centre).norm());
+    w.box_min = w.box_min.cwiseMin(c);
+    w.box_max = w.box_max.cwiseMax(c);
+  }
+  w.polar_angle.resize(corners.size());
+  polar_angles(corners.data(), static_cast<int>(corners.size()), w.centre, w.polar_angle.data());
+  walls_.push_back(std::move(w));
+  forces_valid_ = false;
+  return static_cast<int>(walls_.size()) - 1;
+}
+
+void World::restore(Particles particles, ParticleInfo info, std::vector<Wall> walls,
+                    ContactList contacts, ContactList wall_contacts, double time,
+                    std::int64_t step) {
+  particles_ = std::move(particles);
+  info_ = std::move(info);
+  walls_ = std::move(walls);
+  contacts_ = std::move(contacts);
+  wall_contacts_ = std::move(wall_contacts);
+  time_ = time;
+  step_ = step;
+  max_radius_ = 0.0;
+  for (double r : particles_.radius) max_radius_ = std::max(max_radius_, r);
+  particles_.world_corners.resize(particles_.body_corners.size());
+  place_corners(particles_, 0, particles_.size());
+  forces_valid_ = true;
+}
+
+void World::set_wall_active(int w, bool active) {
+  walls_.at(w).active = active;
+  forces_valid_ = false;
+}
+
+int World::thread_count() const {
+  return settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+}
+
+namespace {
+
+// Contiguous share of [0, n) for thread t of nt: the same partition rule for
+// every stage, and concatenating the shares in thread order gives index order.
+inline void share(int n, int t, int nt, int& begin, int& end) {
+  begin = static_cast<int>(static_cast<std::int64_t>(n) * t / nt);
+  end = static_cast<int>(static_cast<std::int64_t>(n) * (t + 1) / nt);
+}
+
+std::string describe_particle(const Particles& p, int k) {
+  std::ostringstream os;
+  os << "particle " << k << " at (" << p.position[k].x() << ", " << p.position[k].y()
+     << ") m, radius " << p.radius[k] << " m";
+  return os.str();
+}
+
+std::string time_step_hint(const WorldSettings& s, double mass) {
+  // A contact of stiffness about Y oscillates with period 2 pi sqrt(m / Y);
+  // the paper's dt is about a tenth of sqrt(m / Y).
+  std::ostringstream os;
+  os << "the time step dt = " << s.dt << " s is likely too large for Y = "
+     << s.law.youngs_modulus << " N/m and mass " << mass << " kg (suggested dt <= "
+     << 0.1 * std::sqrt(mass / s.law.youngs_modulus) << " s)";
+  return os.str();
+}
+
+}  // namespace
+
+void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
+  const Particles& p = particles_;
+  const ContactLaw& law = settings_.law;
+  const double dt = settings_.dt;
+  auto motion = [&](int k) {
+    BodyMotion b;
+    b.centre = p.position[k];
+    b.velocity = p.velocity[k];
+    b.angular_velocity = p.angular_velocity[k];
+    b.mass = p.mass[k];
+    return b;
+  };
+  auto record = [&](Contact& c, const Overlap& g, const ContactForces& f, const Contact* old) {
+    c.overlap_area = g.overlap_area;
+    c.contact_length = g.contact_length;
+    c.normal = g.normal;
+    c.contact_point = f.point;
+    c.s1 = g.s1;
+    c.s2 = g.s2;
+    c.normal_force = f.normal_force;
+    c.cohesive_force = f.cohesive_force;
+    c.tangential_force = f.tangential_force;
+    c.spring = f.spring;
+    c.sliding = f.sliding;
+    c.force_on_j = f.force_on_j;
+    c.start_time = old ? old->start_time : time_;
+  };
+  auto too_deep = [&](const Overlap& g, double smaller_area) {
+    return g.overlap_area > settings_.limits.max_overlap_fraction * smaller_area;
+  };
+  for (int i = begin; i < end && scratch.error.empty(); ++i) {
+    const PolygonView vi = p.view(i);
+    cells_.for_each_neighbour(i, p.position, p.radius, [&](int j) {
+      const Overlap g = overlap(vi, p.view(j));
+      if (g.status == OverlapStatus::separate) return;
+      if (g.status == OverlapStatus::contained) {
+        if (scratch.error.empty())
+          scratch.error = "step " + std::to_string(step_) + ": " + describe_particle(p, i) +
+                          " and " + describe_particle(p, j) +
+                          ": one lies entirely inside the other; expected crossing outlines (" +
+                          time_step_hint(settings_, std::min(p.mass[i], p.mass[j])) +
+                          ", or the initial configuration overlaps)";
+        return;
+      }
+      if (too_deep(g, std::min(p.area[i], p.area[j])) && scratch.error.empty())
+        scratch.error = "step " + std::to_string(step_) + ": the overlap of " +
+                        describe_particle(p, i) + " and " + describe_particle(p, j) + " is " +
+                        std::to_string(g.overlap_area / std::min(p.area[i], p.area[j])) +
+                        " of the smaller particle's area, above the limit " +
+                        std::to_string(settings_.limits.max_overlap_fraction) + "; " +
+                        time_step_hint(settings_, std::min(p.mass[i], p.mass[j]));
+      const Contact* old = previous_contacts_.find(i, j);
+      const ContactForces f =
+          contact_forces(g, motion(i), motion(j), old ? old->spring : 0.0, dt, law);
+      Contact& c = scratch.contacts.emplace_back();
+      c.i = i;
+      c.j = j;
+      record(c, g, f, old);
+    });
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
+      const Wall& wall = walls_[w];
+      if (!wall.active) continue;
+      const Vec2& x = p.position[i];
+      const double r = p.radius[i];
+      if (x.x() + r < wall.box_min.x() || x.x() - r > wall.box_max.x() ||
+          x.y() + r < wall.box_min.y() || x.y() - r > wall.box_max.y())
+        continue;
+      const Overlap g = overlap(vi, wall.view());
+      if (g.status == OverlapStatus::separate) continue;
+      if (g.status == OverlapStatus::contained) {
+        if (scratch.error.empty())
+          scratch.error = "step " + std::to_string(step_) + ": " + describe_particle(p, i) +
+                          " lies entirely inside wall '" + wall.name + "'; expected crossing outlines (" +
+                          time_step_hint(settings_, p.mass[i]) + ", or the initial configuration overlaps)";
+        continue;
+      }
+      if (too_deep(g, p.area[i]) && scratch.error.empty())
+        scratch.error = "step " + std::to_string(step_) + ": the overlap of " +
+                        describe_particle(p, i) + " with wall '" + wall.name + "' is " +
+                        std::to_string(g.overlap_area / p.area[i]) +
+                        " of the particle's area, above the limit " +
+                        std::to_string(settings_.limits.max_overlap_fraction) + "; " +
+                        time_step_hint(settings_, p.mass[i]);
+      BodyMotion fixed;
+      fixed.centre = wall.centre;
+      const Contact* old = previous_wall_contacts_.find(i, w);
+      const ContactForces f = contact_forces(g, motion(i), fixed, old ? old->spring : 0.0, dt, law);
+      Contact& c = scratch.wall_contacts.emplace_back();
+      c.i = i;
+      c.j = w;
+      record(c, g, f, old);
+    }
+  }
+}
+
+void World::merge(ContactList& list, std::vector<Contact> ThreadScratch::*part) {
+  std::size_t total = 0;
+  for (const ThreadScratch& s : scratch_) total += (s.*part).size();
+  list.items.clear();
+  list.items.reserve(total);
+  for (const ThreadScratch& s : scratch_)
+    list.items.insert(list.items.end(), (s.*part).begin(), (s.*part).end());
+  const int n = particles_.size();
+  list.first.assign(n, 0);
+  list.count.assign(n, 0);
+  for (int c = list.size() - 1; c >= 0; --c) {
+    list.first[list.items[c].i] = c;
+    ++list.count[list.items[c].i];
+  }
+}
+
+void World::accumulate(int begin, int end) {
+  Particles& p = particles_;
+  for (int k = begin; k < end; ++k) {
+    Vec2 f = p.mass[k] * settings_.gravity;
+    double tau = 0.0;
+    const Vec2& x = p.position[k];
+    // Fixed order: own contacts (k as i), wall contacts, contacts with k as j.
+    for (int c = contacts_.first[k]; c < contacts_.first[k] + contacts_.count[k]; ++c) {
+      const Contact& ct = contacts_.items[c];
+      f -= ct.force_on_j;
+      tau -= cross(Vec2(ct.contact_point - x), ct.force_on_j);
+    }
+    for (int c = wall_contacts_.first[k]; c < wall_contacts_.first[k] + wall_contacts_.count[k]; ++c) {
+      const Contact& ct = wall_contacts_.items[c];
+      f -= ct.force_on_j;
+      tau -= cross(Vec2(ct.contact_point - x), ct.force_on_j);
+    }
+    for (int m = incoming_first_[k]; m < incoming_first_[k + 1]; ++m) {
+      const Contact& ct = contacts_.items[incoming_[m]];
+      f += ct.force_on_j;
+      tau += cross(Vec2(ct.contact_point - x), ct.force_on_j);
+    }
+    p.force[k] = f;
+    p.torque[k] = tau;
+  }
+}
+
+void World::compute_forces() {
+  const int n = particles_.size();
+  const int nt = thread_count();
+  if (static_cast<int>(scratch_.size()) != nt) scratch_.resize(nt);
+  std::swap(previous_contacts_, contacts_);
+  std::swap(previous_wall_contacts_, wall_contacts_);
+  cells_.build(particles_.position, max_radius_);
+
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    int begin, end;
+    share(n, t, nt, begin, end);
+    ThreadScratch& s = scratch_[t];
+    s.contacts.clear();
+    s.wall_contacts.clear();
+    s.error.clear();
+    evaluate_pairs(begin, end, s);
+  }
+  for (const ThreadScratch& s : scratch_)
+    if (!s.error.empty()) throw SimulationError(s.error);
+  merge(contacts_, &ThreadScratch::contacts);
+  merge(wall_contacts_, &ThreadScratch::wall_contacts);
+
+  // Contacts where each particle is the j side, in contact order (counting sort).
+  incoming_first_.assign(n + 1, 0);
+  for (const Contact& c : contacts_.items) ++incoming_first_[c.j + 1];
+  for (int k = 0; k < n; ++k) incoming_first_[k + 1] += incoming_first_[k];
+  incoming_.resize(contacts_.items.size());
+  {
+    std::vector<int>& cursor = scratch_[0].cursor;
+    cursor.assign(incoming_first_.begin(), incoming_first_.end() - 1);
+    for (int c = 0; c < contacts_.size(); ++c) incoming_[cursor[contacts_.items[c].j]++] = c;
+  }
+
+#pragma omp parallel num_threads(nt)
+  {
+    int begin, end;
+    share(n, omp_get_thread_num(), nt, begin, end);
+    accumulate(begin, end);
+  }
+  forces_valid_ = true;
+}
+
+void World::check_motion(int begin, int end, std::string& error) const {
+  const Particles& p = particles_;
+  const double vmax = settings_.limits.max_speed;
+  for (int k = begin; k < end; ++k) {
+    const double speed = p.velocity[k].norm();
+    const bool finite = std::isfinite(speed) && std::isfinite(p.position[k].x()) &&
+                        std::isfinite(p.position[k].y()) && std::isfinite(p.angular_velocity[k]);
+    if (finite && speed <= vmax) continue;
+    std::ostringstream os;
+    os << "step " << step_ << ": " << describe_particle(p, k) << " has "
+       << (finite ? "speed " + std::to_string(speed) + " m/s, above the limit " +
+                        std::to_string(vmax) + " m/s"
+                  : std::string("a non-finite position or velocity"))
+       << "; " << time_step_hint(settings_, p.mass[k]);
+    error = os.str();
+    return;
+  }
+}
+
+void World::step() {
+  if (!forces_valid_) compute_forces();
+  const int n = particles_.size();
+  const int nt = thread_count();
+  const double dt = settings_.dt;
+#pragma omp parallel num_threads(nt)
+  {
+    int begin, end;
+    share(n, omp_get_thread_num(), nt, begin, end);
+    kick(particles_, begin, end, 0.5 * dt);
+    drift(particles_, begin, end, dt);
+    place_corners(particles_, begin, end);
+  }
+  compute_forces();
+  std::vector<std::string> errors(nt);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    int begin, end;
+    share(n, t, nt, begin, end);
+    kick(particles_, begin, end, 0.5 * dt);
+    check_motion(begin, end, errors[t]);
+  }
+  time_ += dt;
+  ++step_;
+  for (const std::string& e : errors)
+    if (!e.empty()) throw SimulationError(e);
+}
+
+double World::kinetic_energy() const {
+  const Particles& p = particles_;
+  double e = 0.0;
+  for (int k = 0; k < p.size(); ++k)
+    e += 0.5 * p.mass[k] * p.velocity[k].squaredNorm() +
+         0.5 * p.inertia[k] * p.angular_velocity[k] * p.angular_velocity[k];
+  return e;
+}
+
+double World::potential_energy() const {
+  const Particles& p = particles_;
+  double e = 0.0;
+  for (int k = 0; k < p.size(); ++k) e -= p.mass[k] * settings_.gravity.dot(p.position[k]);
+  return e;
+}
+
+}  // namespace polygran

@@ -1,0 +1,120 @@
+// The simulated system and the stages of one time step.
+//
+// A World owns the particles, the fixed polygons and the contacts, and
+// advances them by World::step(): kick, drift, broad phase, contact geometry
+// and forces, accumulation, kick, sanity checks (docs/ARCHITECTURE.md).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "contacts/contact.h"
+#include "contacts/linked_cells.h"
+#include "core/particles.h"
+#include "forces/contact_force.h"
+
+namespace polygran {
+
+// Bounds beyond which a run is stopped as blown up.
+struct BlowUpLimits {
+  double max_overlap_fraction = 0.05;  // overlap area / area of the smaller particle
+  double max_speed = 100.0;            // m/s
+};
+
+struct WorldSettings {
+  double dt = 2e-6;                    // s (paper)
+  Vec2 gravity = Vec2(0.0, -9.81);     // m/s^2
+  ContactLaw law;
+  BlowUpLimits limits;
+  int threads = 0;                     // OpenMP threads; 0: the OpenMP default
+};
+
+// Thrown when a run blows up or meets an impossible configuration; the
+// message names the step, the particles and the likely cause.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class World {
+ public:
+  explicit World(const WorldSettings& settings = WorldSettings());
+
+  // Adds a particle whose corners are given in the world frame
+  // (counter-clockwise, convex): its centre of mass becomes its position and
+  // its angle is 0. density in kg/m^2. Returns the particle index.
+  int add_particle(const std::vector<Vec2>& corners, double density, const Vec2& velocity,
+                   double angular_velocity = 0.0, int layer = 0);
+
+  // Adds a fixed convex polygon (world frame, counter-clockwise).
+  int add_wall(const std::string& name, const std::vector<Vec2>& corners);
+  void set_wall_active(int w, bool active);
+
+  void step();
+
+  // Replaces the whole state, as a checkpoint restores it: particle arrays
+  // (world_corners are recomputed), walls, the contacts of the last force
+  // evaluation (which carry the tangential springs), and the clock. The forces
+  // in `particles` must be those of that evaluation, so that the next step
+  // continues exactly as the saved run would have.
+  void restore(Particles particles, ParticleInfo info, std::vector<Wall> walls,
+               ContactList contacts, ContactList wall_contacts, double time, std::int64_t step);
+
+  // Recomputes the contacts and forces of the current positions (done
+  // automatically before the first step).
+  void compute_forces();
+
+  WorldSettings& settings() { return settings_; }
+  const WorldSettings& settings() const { return settings_; }
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const ParticleInfo& info() const { return info_; }
+  ParticleInfo& info() { return info_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const ContactList& contacts() const { return contacts_; }
+  const ContactList& wall_contacts() const { return wall_contacts_; }
+  ContactList& contacts() { return contacts_; }
+  ContactList& wall_contacts() { return wall_contacts_; }
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  void set_clock(double time, std::int64_t step) { time_ = time; step_ = step; }
+  // Forces are valid for the current positions (false after adding bodies).
+  bool forces_valid() const { return forces_valid_; }
+  void set_forces_valid(bool v) { forces_valid_ = v; }
+
+  double kinetic_energy() const;
+  double potential_energy() const;  // gravitational, relative to y = 0
+
+ private:
+  struct ThreadScratch {
+    std::vector<Contact> contacts, wall_contacts;
+    std::vector<int> cursor;
+    std::string error;
+  };
+
+  int thread_count() const;
+  void evaluate_pairs(int begin, int end, ThreadScratch& scratch);
+  void merge(ContactList& list, std::vector<Contact> ThreadScratch::*part);
+  void accumulate(int begin, int end);
+  void check_motion(int begin, int end, std::string& error) const;
+
+  WorldSettings settings_;
+  Particles particles_;
+  ParticleInfo info_;
+  std::vector<Wall> walls_;
+  ContactList contacts_, wall_contacts_;
+  ContactList previous_contacts_, previous_wall_contacts_;
+  LinkedCells cells_;
+  std::vector<ThreadScratch> scratch_;
+  std::vector<int> incoming_first_, incoming_;  // contacts where p is the j side
+  double max_radius_ = 0.0;
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  bool forces_valid_ = false;
+};
+
+}  // namespace polygran

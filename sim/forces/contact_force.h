@@ -1,0 +1,91 @@
+// The force law of one contact, one term per physical effect.
+//
+// Input: the exact geometry of the overlap (geometry/overlap.h) and the
+// motion of the two bodies at the contact point. Output: the forces on
+// body j (body i receives the opposite force at the same point).
+//
+// Sources: the paper (Matuttis & Schinner) for the cohesion and the force
+// point; H.-G. Matuttis, Granular Matter 1 (1998) 83, and Matuttis & Chen,
+// "Understanding the Discrete Element Method" (Wiley 2014), for the elastic
+// force proportional to the overlap area, its characteristic length and the
+// damping of the rate of change of that area; Cundall & Strack,
+// Geotechnique 29 (1979) 47, for the incremental tangential spring.
+#pragma once
+
+#include <cmath>
+
+#include "geometry/vec2.h"
+
+namespace polygran {
+
+enum class ForcePoint {
+  crossing_midpoint,  // the midpoint of S1 S2 (the paper's choice)
+  overlap_centroid,   // the centroid of the overlap polygon (paper: no significant difference)
+};
+
+struct ContactLaw {
+  double youngs_modulus = 1e7;  // Y, N/m (2D)
+  // gamma_n, dimensionless: F_damp = gamma_n sqrt(Y m_red) dA/dt / l_c.
+  double normal_damping = 1.0;
+  double k_coh = 0.0;           // N/m: F_coh = k_coh * l
+  double mu = 0.6;              // Coulomb coefficient, static = dynamic (paper)
+  // Tangential stiffness as a fraction of the normal contact stiffness Y l / l_c.
+  double tangential_stiffness_ratio = 0.5;
+  // gamma_t, dimensionless: F_t,damp = -gamma_t sqrt(m_red k_t) v_t.
+  double tangential_damping = 1.0;
+  ForcePoint force_point = ForcePoint::crossing_midpoint;
+};
+
+// The characteristic length of Matuttis' polygon codes, 4 r_i r_j / (r_i + r_j),
+// with r_i, r_j the distances from each centre of mass to the force point. For
+// two equal particles touching it is about one diameter. A fixed polygon enters
+// as the mirror image of the particle (r_j = r_i, so l_c = 2 r_i): its stiffness
+// then does not depend on how long the wall is.
+inline double characteristic_length(double r_i, double r_j) {
+  return 4.0 * r_i * r_j / (r_i + r_j);
+}
+
+// Elastic repulsion, proportional to Young's modulus and the overlap area.
+inline double elastic_normal_force(double youngs_modulus, double overlap_area, double l_c) {
+  return youngs_modulus * overlap_area / l_c;
+}
+
+// Normal damping from the rate of change of the overlap area dA/dt (m^2/s);
+// positive (repulsive) while the overlap grows. m_red is the reduced mass (kg).
+inline double normal_damping_force(double gamma_n, double youngs_modulus, double m_red,
+                                   double area_rate, double l_c) {
+  return gamma_n * std::sqrt(youngs_modulus * m_red) * area_rate / l_c;
+}
+
+// The paper's Eq. (0.1): attraction proportional to the contact length.
+inline double cohesive_force(double k_coh, double contact_length) {
+  return k_coh * contact_length;
+}
+
+// Motion of a body as the law sees it: velocity, angular velocity, centre of
+// mass, reduced-mass inputs.
+struct BodyMotion {
+  Vec2 centre = Vec2::Zero();
+  Vec2 velocity = Vec2::Zero();
+  double angular_velocity = 0.0;
+  double mass = 0.0;  // kg; 0 marks a fixed body (infinite mass)
+};
+
+struct ContactForces {
+  double normal_force;      // repulsive part (elastic + damping), >= 0, N
+  double cohesive_force;    // N, attractive
+  double tangential_force;  // N along perp(normal), spring + viscous, as applied
+  double spring;            // N, the tangential spring carried to the next step
+  bool sliding;
+  Vec2 force_on_j;          // total, N
+  Vec2 point;               // where it acts
+};
+
+struct Overlap;
+
+// The forces of one contact. `spring` is the tangential force the pair carried
+// at the end of the previous step (0 for a new contact); dt is the time step.
+ContactForces contact_forces(const Overlap& g, const BodyMotion& i, const BodyMotion& j,
+                             double spring, double dt, const ContactLaw& law);
+
+}  // namespace polygran

@@ -1,0 +1,1 @@
+# sources of sim/io (target_sources on polygran_sim)

@@ -1,0 +1,9 @@
+# Tests mirror the source layout: tests/sim/<module> checks sim/<module>,
+# tests/vis checks vis/. Every directory builds one GoogleTest program.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(sim)
+if(POLYGRAN_BUILD_VIS)
+  add_subdirectory(vis)
+endif()
