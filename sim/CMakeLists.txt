@@ -6,6 +6,7 @@ add_library(polygran_sim STATIC
   forces/contact_force.cpp
   core/world.cpp
   core/state_hash.cpp
+  scenes/filling.cpp
 )
 target_include_directories(polygran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(polygran_sim PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -205,9 +205,15 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   int start = -1;
   for (int k = 0; k < count; ++k)
     if (side[k] != Side::both) { start = k; break; }
-  if (start < 0) {  // every edge shared: the polygons coincide
+  if (start < 0) {
+    // Every edge lies on both outlines: either a sliver thinner than the
+    // tolerance between two coincident edges (the polygons only touch), or
+    // two identical polygons (one inside the other).
+    double perimeter = 0.0;
+    for (int k = 0; k < count; ++k) perimeter += length[k];
+    const bool sliver = area <= 2.0 * tol * perimeter;
     out = Overlap();
-    out.status = OverlapStatus::contained;
+    out.status = sliver ? OverlapStatus::separate : OverlapStatus::contained;
     return out;
   }
   constexpr int kMaxCrossings = 2 * kMaxCorners;

@@ -1,0 +1,51 @@
+#include "scenes/filling.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "geometry/polygon.h"
+
+namespace polygran {
+
+double max_radius(const ParticleSpec& spec) { return spec.radius * (1.0 + spec.polydispersity); }
+
+std::vector<Vec2> draw_particle(const ParticleSpec& spec, const Vec2& c, SceneRng& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double r = spec.radius * (1.0 + spec.polydispersity * (2.0 * unit(rng) - 1.0));
+  const double phase = 2.0 * M_PI * unit(rng);
+  std::vector<Vec2> corners = regular_polygon(spec.corners, r, phase);
+  for (Vec2& x : corners) x += c;
+  return corners;
+}
+
+int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, SceneRng& rng,
+              int first_layer) {
+  const double r_max = max_radius(spec);
+  // 5% clearance between neighbouring bounding circles on the grid.
+  const double pitch = 2.1 * r_max;
+  const int per_row = static_cast<int>(std::floor((region.x_max - region.x_min) / pitch));
+  if (per_row < 1)
+    throw std::invalid_argument("filling: a region of width " +
+                                std::to_string(region.x_max - region.x_min) +
+                                " m holds no particle of diameter " + std::to_string(2 * r_max) +
+                                " m; expected a width of at least " + std::to_string(pitch) + " m");
+  const double slack = (region.x_max - region.x_min) - per_row * pitch;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int added = 0;
+  for (int row = 0; row < region.rows; ++row) {
+    // A random horizontal offset per row keeps the rows from stacking into
+    // columns (monodisperse grains order readily, paper Section 3).
+    const double offset = slack * unit(rng);
+    const double y = region.y_min + (row + 0.5) * pitch;
+    const int layer = first_layer + row / region.rows_per_layer;
+    for (int k = 0; k < per_row; ++k) {
+      const Vec2 c(region.x_min + offset + (k + 0.5) * pitch, y);
+      world.add_particle(draw_particle(spec, c, rng), spec.density, Vec2::Zero(), 0.0, layer);
+      ++added;
+    }
+  }
+  return added;
+}
+
+}  // namespace polygran

@@ -1,0 +1,30 @@
+// Filling a rectangular region with particles in horizontal layers.
+//
+// The particles are put on a square grid of pitch 2 r_max (no two bounding
+// circles overlap, so the first step starts without contacts) with a small
+// random horizontal offset, row by row from the bottom. Every `rows_per_layer`
+// rows form one filling layer; the layer index is kept for the paper's
+// shaded figures (Figs. 4, 5).
+#pragma once
+
+#include "core/world.h"
+#include "scenes/particle_spec.h"
+
+namespace polygran {
+
+struct FillRegion {
+  double x_min, x_max;  // m, the region the particles' bounding circles must stay in
+  double y_min;         // m, bottom of the first row
+  int rows;             // number of rows
+  int rows_per_layer = 4;
+};
+
+// Adds the particles and returns how many were added. Throws
+// std::invalid_argument if not even one particle fits across the region.
+int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, SceneRng& rng,
+              int first_layer = 0);
+
+// The largest circumradius the spec can draw.
+double max_radius(const ParticleSpec& spec);
+
+}  // namespace polygran

@@ -1,0 +1,108 @@
+// Binary collisions: energy conservation without dissipation, and the
+// coefficient of restitution as a function of the normal damping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "../../support/test_scenes.h"
+#include "core/world.h"
+
+namespace polygran {
+namespace {
+
+using testing::ngon_at;
+
+struct Collision {
+  double e_before, e_after;  // kinetic energy, J
+  double restitution;        // -(relative velocity after) / (before), along the line
+  double max_stiffness;      // max over the contact of Y l / l_c (N/m)
+  double reduced_mass;       // kg
+  int steps;
+};
+
+// Two equal n-gons approach head-on along x with speed v each. Corner 0 at
+// angle pi/n puts an edge facing +x; the second polygon is turned by a
+// further pi so that an edge faces -x (for odd n a corner would face it).
+// The faces meet flat, no torque acts and the motion stays one-dimensional.
+Collision head_on(int n, double v, const ContactLaw& law) {
+  WorldSettings s;
+  s.gravity = Vec2::Zero();
+  s.law = law;
+  World w(s);
+  const double r = 0.5e-3;
+  const double apothem = r * std::cos(M_PI / n);
+  const double gap = 2.0 * apothem + 2e-6;
+  w.add_particle(ngon_at(n, r, Vec2(0, 0), M_PI / n), 5000.0, Vec2(v, 0));
+  w.add_particle(ngon_at(n, r, Vec2(gap, 0), M_PI / n + M_PI), 5000.0, Vec2(-v, 0));
+  Collision c;
+  c.e_before = w.kinetic_energy();
+  c.max_stiffness = 0.0;
+  c.reduced_mass = 0.5 * w.particles().mass[0];
+  bool touched = false;
+  int steps = 0;
+  for (; steps < 200000; ++steps) {
+    w.step();
+    if (w.contacts().size() > 0) {
+      touched = true;
+      const Contact& ct = w.contacts().items[0];
+      const double r_i = (ct.contact_point - w.particles().position[0]).norm();
+      const double r_j = (ct.contact_point - w.particles().position[1]).norm();
+      const double l_c = 4 * r_i * r_j / (r_i + r_j);
+      c.max_stiffness = std::max(c.max_stiffness, law.youngs_modulus * ct.contact_length / l_c);
+    } else if (touched) {
+      break;
+    }
+  }
+  EXPECT_TRUE(touched);
+  c.steps = steps;
+  c.e_after = w.kinetic_energy();
+  const double v_rel_after = w.particles().velocity[1].x() - w.particles().velocity[0].x();
+  c.restitution = v_rel_after / (2.0 * v);
+  return c;
+}
+
+struct HeadOnCase {
+  int corners;
+  double speed;  // m/s
+};
+
+class ElasticCollision : public ::testing::TestWithParam<HeadOnCase> {};
+
+// Velocity Verlet is symplectic: for the conservative part of the law the
+// energy error is bounded, of order (omega dt)^2 of the stiffest moment of
+// the contact, omega^2 = k_max / m_red, with no secular drift. After the
+// pair separates no potential energy is left, so the kinetic energy must
+// come back to within that bound.
+TEST_P(ElasticCollision, KeepsKineticEnergyWithoutDampingAndFriction) {
+  const HeadOnCase& hc = GetParam();
+  const Collision c = head_on(hc.corners, hc.speed, testing::elastic_only());
+  const double omega_dt = std::sqrt(c.max_stiffness / c.reduced_mass) * 2e-6;
+  const double bound = omega_dt * omega_dt;
+  EXPECT_LT(std::abs(c.e_after - c.e_before) / c.e_before, bound)
+      << "omega dt = " << omega_dt << ", steps " << c.steps;
+  EXPECT_GT(c.restitution, 1.0 - bound);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ElasticCollision,
+                         ::testing::Values(HeadOnCase{15, 0.01}, HeadOnCase{15, 0.1},
+                                           HeadOnCase{63, 0.01}, HeadOnCase{63, 0.1},
+                                           HeadOnCase{4, 0.05}));
+
+TEST(DampedCollision, RestitutionFallsMonotonicallyAsDampingGrows) {
+  const std::vector<double> gammas = {0.0, 0.1, 0.3, 1.0, 3.0, 10.0};
+  std::vector<double> e;
+  for (double g : gammas) {
+    ContactLaw law = testing::elastic_only();
+    law.normal_damping = g;
+    e.push_back(head_on(15, 0.05, law).restitution);
+  }
+  EXPECT_NEAR(e.front(), 1.0, 1e-3);
+  for (std::size_t k = 1; k < e.size(); ++k)
+    EXPECT_LT(e[k], e[k - 1]) << "gamma " << gammas[k] << " vs " << gammas[k - 1];
+  EXPECT_LT(e.back(), 0.5);
+  EXPECT_GE(e.back(), 0.0);
+}
+
+}  // namespace
+}  // namespace polygran

@@ -1,0 +1,207 @@
+// The force law of one contact: each term against its formula, and the
+// balance laws of an isolated pair.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../../support/test_scenes.h"
+#include "core/world.h"
+#include "forces/contact_force.h"
+#include "geometry/overlap.h"
+
+namespace polygran {
+namespace {
+
+using testing::ngon_at;
+
+struct PairCase {
+  int n_i, n_j;
+  double k_coh;
+  std::uint64_t seed;
+};
+
+class IsolatedPair : public ::testing::TestWithParam<PairCase> {
+ protected:
+  // Two overlapping polygons with random velocities and spins, added in the
+  // order (a, b) or (b, a).
+  World make(bool swapped) const {
+    const PairCase& c = GetParam();
+    std::mt19937_64 rng(c.seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double r = 0.5e-3;
+    const Vec2 xa(0.0, 0.0);
+    const double angle = M_PI * u(rng);
+    const double ra = r * (1.0 + 0.2 * u(rng)), rb = r * (1.0 + 0.2 * u(rng));
+    const auto a = ngon_at(c.n_i, ra, xa, M_PI * u(rng));
+    auto b = ngon_at(c.n_j, rb, Vec2::Zero(), M_PI * u(rng));
+    // Along d, move b to the sum of the two support distances less a
+    // penetration, deepened until the outlines cross (the supporting corners
+    // may be offset sideways).
+    const Vec2 d(std::cos(angle), std::sin(angle));
+    double reach_a = -INFINITY, reach_b = -INFINITY;
+    for (const Vec2& x : a) reach_a = std::max(reach_a, x.dot(d));
+    for (const Vec2& x : b) reach_b = std::max(reach_b, -x.dot(d));
+    const std::vector<Vec2> b0 = b;
+    for (double depth = r * 5e-3 * (1.5 + u(rng));; depth *= 1.5) {
+      const Vec2 xb = xa + (reach_a + reach_b - depth) * d;
+      for (std::size_t k = 0; k < b.size(); ++k) b[k] = b0[k] + xb;
+      World probe;
+      probe.add_particle(a, 5000.0, Vec2::Zero());
+      probe.add_particle(b, 5000.0, Vec2::Zero());
+      probe.compute_forces();
+      if (probe.contacts().size() == 1) break;
+    }
+    const Vec2 va(0.01 * u(rng), 0.01 * u(rng)), vb(0.01 * u(rng), 0.01 * u(rng));
+    const double wa = 5.0 * u(rng), wb = 5.0 * u(rng);
+    WorldSettings s;
+    s.gravity = Vec2::Zero();
+    s.law.k_coh = c.k_coh;
+    World w(s);
+    if (!swapped) {
+      w.add_particle(a, 5000.0, va, wa);
+      w.add_particle(b, 5000.0, vb, wb);
+    } else {
+      w.add_particle(b, 5000.0, vb, wb);
+      w.add_particle(a, 5000.0, va, wa);
+    }
+    // A few steps load the tangential spring, so friction is part of the balance.
+    for (int k = 0; k < 5; ++k) w.step();
+    return w;
+  }
+};
+
+TEST_P(IsolatedPair, ForcesAndTorquesBalance) {
+  World w = make(false);
+  ASSERT_EQ(w.contacts().size(), 1);
+  const Particles& p = w.particles();
+  const Vec2 total = p.force[0] + p.force[1];
+  const double scale = p.force[0].norm();
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(total.norm(), 1e-12 * scale);
+  // Angular momentum about the origin: torque plus x cross F for each body.
+  const double l_total = p.torque[0] + cross(p.position[0], p.force[0]) + p.torque[1] +
+                         cross(p.position[1], p.force[1]);
+  EXPECT_LT(std::abs(l_total), 1e-12 * scale * 1e-3);
+}
+
+TEST_P(IsolatedPair, ForcesDoNotDependOnTheOrderOfThePair) {
+  World ab = make(false), ba = make(true);
+  ASSERT_EQ(ab.contacts().size(), 1);
+  const Particles& p = ab.particles();
+  const Particles& q = ba.particles();
+  const double scale = p.force[0].norm();
+  EXPECT_LT((p.force[0] - q.force[1]).norm(), 1e-9 * scale);
+  EXPECT_LT((p.force[1] - q.force[0]).norm(), 1e-9 * scale);
+  EXPECT_NEAR(p.torque[0], q.torque[1], 1e-9 * scale * 1e-3);
+  EXPECT_NEAR(p.torque[1], q.torque[0], 1e-9 * scale * 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Pairs, IsolatedPair,
+    ::testing::Values(PairCase{15, 15, 0.0, 1}, PairCase{15, 15, 1e5, 2}, PairCase{15, 63, 3.5e5, 3},
+                      PairCase{63, 63, 0.0, 4}, PairCase{4, 15, 1e5, 5}, PairCase{3, 63, 0.0, 6},
+                      PairCase{63, 15, 2e5, 7}, PairCase{15, 15, 3.5e5, 8}));
+
+// A static overlap of two squares face to face: every term has a closed form.
+struct FaceContact {
+  double side = 1e-3, depth = 1e-6;
+  Overlap geometry() const {
+    // Square i = [0, s]^2, square j shifted by s - depth along x.
+    Overlap g;
+    g.status = OverlapStatus::overlapping;
+    g.overlap_area = side * depth;
+    g.contact_length = side;
+    g.normal = Vec2(1.0, 0.0);
+    g.contact_point = Vec2(side - 0.5 * depth, 0.5 * side);
+    g.overlap_centroid = g.contact_point;
+    return g;
+  }
+  BodyMotion body(double x, const Vec2& v) const {
+    BodyMotion b;
+    b.centre = Vec2(x, 0.5 * side);
+    b.velocity = v;
+    b.mass = 5000.0 * side * side;
+    return b;
+  }
+};
+
+TEST(ForceLaw, ElasticForceIsYoungsModulusTimesAreaOverCharacteristicLength) {
+  FaceContact c;
+  ContactLaw law = testing::elastic_only();
+  const auto f = contact_forces(c.geometry(), c.body(0.5 * c.side, Vec2::Zero()),
+                                c.body(1.5 * c.side - c.depth, Vec2::Zero()), 0.0, 2e-6, law);
+  const double r = 0.5 * c.side - 0.5 * c.depth;  // centre to force point, both sides
+  const double l_c = 4.0 * r * r / (2.0 * r);
+  EXPECT_NEAR(f.normal_force, law.youngs_modulus * c.side * c.depth / l_c, 1e-12);
+  EXPECT_NEAR(f.force_on_j.x(), f.normal_force, 1e-15);
+  EXPECT_EQ(f.force_on_j.y(), 0.0);
+}
+
+TEST(ForceLaw, CohesionIsKcohTimesContactLengthAndAttracts) {
+  FaceContact c;
+  ContactLaw law = testing::elastic_only();
+  const auto i = c.body(0.5 * c.side, Vec2::Zero());
+  const auto j = c.body(1.5 * c.side - c.depth, Vec2::Zero());
+  const auto dry = contact_forces(c.geometry(), i, j, 0.0, 2e-6, law);
+  law.k_coh = 2e5;
+  const auto wet = contact_forces(c.geometry(), i, j, 0.0, 2e-6, law);
+  EXPECT_DOUBLE_EQ(wet.cohesive_force, 2e5 * c.side);
+  EXPECT_NEAR(dry.force_on_j.x() - wet.force_on_j.x(), 2e5 * c.side, 1e-12);
+}
+
+TEST(ForceLaw, DampingNeverPullsHarderThanCohesion) {
+  FaceContact c;
+  ContactLaw law;
+  law.normal_damping = 50.0;  // strong enough to exceed the elastic force
+  law.k_coh = 1e5;
+  // j moves away fast: the damping term is attractive.
+  const auto f = contact_forces(c.geometry(), c.body(0.5 * c.side, Vec2::Zero()),
+                                c.body(1.5 * c.side - c.depth, Vec2(1.0, 0.0)), 0.0, 2e-6, law);
+  EXPECT_GE(f.normal_force, 0.0);
+  EXPECT_GE(f.force_on_j.x(), -f.cohesive_force - 1e-15);
+  EXPECT_NEAR(f.force_on_j.x(), -f.cohesive_force, 1e-15);  // the bound is reached
+}
+
+TEST(ForceLaw, DampingOpposesTheRateOfChangeOfTheOverlap) {
+  FaceContact c;
+  ContactLaw law = testing::elastic_only();
+  law.normal_damping = 1.0;
+  const auto i = c.body(0.5 * c.side, Vec2::Zero());
+  const auto at_rest = contact_forces(c.geometry(), i, c.body(1.5 * c.side - c.depth, Vec2::Zero()), 0.0, 2e-6, law);
+  const auto closing = contact_forces(c.geometry(), i, c.body(1.5 * c.side - c.depth, Vec2(-1e-3, 0.0)), 0.0, 2e-6, law);
+  // dA/dt = l * approach speed; F = gamma sqrt(Y m_red) dA/dt / l_c.
+  const double m_red = 0.5 * 5000.0 * c.side * c.side;
+  const double r = 0.5 * c.side - 0.5 * c.depth;
+  const double expected = std::sqrt(law.youngs_modulus * m_red) * c.side * 1e-3 / (2.0 * r);
+  EXPECT_NEAR(closing.normal_force - at_rest.normal_force, expected, 1e-12 * expected);
+}
+
+TEST(ForceLaw, TangentialSpringIsLoadedIncrementallyAndCappedByCoulomb) {
+  FaceContact c;
+  ContactLaw law = testing::elastic_only();
+  law.tangential_stiffness_ratio = 0.5;
+  law.mu = 0.6;
+  const auto i = c.body(0.5 * c.side, Vec2::Zero());
+  const Vec2 slip(0.0, 1e-4);  // j moves along +tangent (perp of +x is +y)
+  const auto j = c.body(1.5 * c.side - c.depth, slip);
+  const double dt = 2e-6;
+  double spring = 0.0;
+  const double r = 0.5 * c.side - 0.5 * c.depth;
+  const double k_t = 0.5 * law.youngs_modulus * c.side / (2.0 * r);
+  const auto first = contact_forces(c.geometry(), i, j, spring, dt, law);
+  EXPECT_NEAR(first.spring, -k_t * 1e-4 * dt, 1e-18);
+  EXPECT_FALSE(first.sliding);
+  // Keep loading until the Coulomb limit is reached; it is never exceeded.
+  bool slid = false;
+  for (int step = 0; step < 200000 && !slid; ++step) {
+    const auto f = contact_forces(c.geometry(), i, j, spring, dt, law);
+    EXPECT_LE(std::abs(f.tangential_force), law.mu * f.normal_force * (1 + 1e-15));
+    spring = f.spring;
+    slid = f.sliding;
+  }
+  ASSERT_TRUE(slid);
+  EXPECT_NEAR(spring, -law.mu * first.normal_force, 1e-12);
+}
+
+}  // namespace
+}  // namespace polygran

@@ -1,0 +1,150 @@
+// Coulomb friction on an incline and the pull-off force of cohesion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../../support/test_scenes.h"
+#include "core/world.h"
+
+namespace polygran {
+namespace {
+
+using testing::box;
+
+constexpr double kG = 9.81;
+constexpr double kSide = 1e-3;
+constexpr double kDensity = 5000.0;
+
+// A square (which tips only beyond 45 degrees) resting on a long horizontal
+// floor, with gravity tilted by `incline`: the same physics as a tilted floor,
+// with an exact floor geometry. Returns the square's x velocity over time.
+struct IncineRun {
+  std::vector<double> t, vx, x;
+};
+
+IncineRun slide(double incline_deg, double duration) {
+  const double th = incline_deg * M_PI / 180.0;
+  WorldSettings s;
+  s.gravity = kG * Vec2(std::sin(th), -std::cos(th));
+  World w(s);
+  w.add_wall("floor", box(-0.2, -1e-3, 0.2, 0.0));
+  // Start at the static overlap depth: Y s delta / l_c = m g cos(theta), l_c = s.
+  const double m = kDensity * kSide * kSide;
+  const double depth = m * kG * std::cos(th) / s.law.youngs_modulus;
+  w.add_particle(box(-kSide / 2, -depth, kSide / 2, kSide - depth), kDensity, Vec2::Zero());
+  IncineRun run;
+  const int steps = static_cast<int>(duration / s.dt);
+  for (int k = 0; k < steps; ++k) {
+    w.step();
+    if (k % 100 == 0) {
+      run.t.push_back(w.time());
+      run.vx.push_back(w.particles().velocity[0].x());
+      run.x.push_back(w.particles().position[0].x());
+    }
+  }
+  return run;
+}
+
+// Least-squares slope of y(x).
+double slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t from) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size() - from);
+  for (std::size_t k = from; k < x.size(); ++k) {
+    sx += x[k]; sy += y[k]; sxx += x[k] * x[k]; sxy += x[k] * y[k];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+class Incline : public ::testing::TestWithParam<double> {};
+
+TEST_P(Incline, RestsBelowArctanMuAndSlidesWithCoulombAccelerationAbove) {
+  const double deg = GetParam();
+  const double th = deg * M_PI / 180.0;
+  const double mu = 0.6;
+  const IncineRun run = slide(deg, 0.04);
+  if (std::tan(th) < mu) {
+    // Static: once the contact has settled (the friction torque rocks the
+    // square onto its front edge within the first quarter, a shift of a few
+    // tenths of a micrometre), the square only rocks elastically by a few
+    // nanometres. Sliding at the smallest sliding angle here would cover
+    // about 1e-4 m in the same time; bound the motion by 1e-5 side.
+    const std::size_t settled = run.x.size() / 4;
+    double excursion = 0.0;
+    for (std::size_t k = settled; k < run.x.size(); ++k)
+      excursion = std::max(excursion, std::abs(run.x[k] - run.x[settled]));
+    EXPECT_LT(excursion, 1e-5 * kSide) << "at " << deg << " deg";
+    EXPECT_LT(std::abs(run.x.back()), 1e-3 * kSide) << "at " << deg << " deg";
+  } else {
+    // Sliding: m a = m g sin(theta) - mu N with N = m g cos(theta). The fit
+    // skips the first quarter (the settling of the normal overlap); what is
+    // left differs from the law by the residual normal oscillation and the
+    // slight forward tilt of the square under the friction torque: 1%.
+    const double expected = kG * (std::sin(th) - mu * std::cos(th));
+    const double a = slope(run.t, run.vx, run.t.size() / 4);
+    EXPECT_NEAR(a, expected, 0.01 * expected) << "at " << deg << " deg";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Angles, Incline, ::testing::Values(10.0, 25.0, 29.5, 32.5, 36.0, 40.0));
+
+// Cohesion: a square hanging under a ceiling, face to face. The net upward
+// pull of the contact is k_coh s - Y s delta / l_c: largest, k_coh s, as the
+// overlap delta goes to zero. So the square hangs if m g < k_coh s and falls
+// if m g > k_coh s; walls obey the same law as particles.
+struct PullOff {
+  double load_ratio;  // m g / (k_coh s)
+  bool particle_pair; // hang from another particle instead of the ceiling
+};
+
+class Cohesion : public ::testing::TestWithParam<PullOff> {};
+
+TEST_P(Cohesion, HoldsBelowThePullOffForceAndSeparatesAbove) {
+  const PullOff c = GetParam();
+  const double m = kDensity * kSide * kSide;
+  WorldSettings s;
+  s.law.k_coh = m * kG / (c.load_ratio * kSide);
+  World w(s);
+  const double ceiling = 0.0;
+  w.add_wall("ceiling", box(-0.01, ceiling, 0.01, ceiling + 1e-3));
+  // Start at the static overlap, where one exists, so that no oscillation
+  // loads the contact dynamically: Y l delta / l_c = k_coh l - load, with
+  // l_c from the law (a wall enters as the particle's mirror image).
+  auto static_depth = [&](double length, double load, double l_c) {
+    return std::max(1e-9, (s.law.k_coh * length - load) * l_c / (s.law.youngs_modulus * length));
+  };
+  const double weight = m * kG;
+  double hanging_top = ceiling, l_c = characteristic_length(kSide / 2, kSide / 2);
+  if (c.particle_pair) {
+    // A wide flat plate glued to the ceiling (3 s of contact holds 3 k s,
+    // more than both weights) carries the square.
+    const double plate_h = 0.3 * kSide, plate_w = 3.0 * kSide;
+    const double plate_weight = kDensity * plate_h * plate_w * kG;
+    const double d = static_depth(plate_w, plate_weight + weight,
+                                  characteristic_length(plate_h / 2, plate_h / 2));
+    w.add_particle(box(-plate_w / 2, ceiling - plate_h + d, plate_w / 2, ceiling + d), kDensity,
+                   Vec2::Zero());
+    hanging_top = ceiling - plate_h + d;
+    l_c = characteristic_length(kSide / 2, plate_h / 2);
+  }
+  const double d = static_depth(kSide, weight, l_c);
+  w.add_particle(box(-kSide / 2, hanging_top - kSide + d, kSide / 2, hanging_top + d), kDensity,
+                 Vec2::Zero());
+  const int square = w.particles().size() - 1;
+  const double y0 = w.particles().position[square].y();
+  for (int k = 0; k < 20000; ++k) w.step();  // 0.04 s
+  const double drop = y0 - w.particles().position[square].y();
+  if (c.load_ratio < 1.0) {
+    EXPECT_LT(drop, 1e-3 * kSide) << "the square should hang";
+  } else {
+    // Free fall for most of 0.04 s drops g t^2 / 2 ~ 7.8 mm.
+    EXPECT_GT(drop, 5.0 * kSide) << "the square should fall";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Loads, Cohesion,
+                         ::testing::Values(PullOff{0.9, false}, PullOff{1.1, false},
+                                           PullOff{0.9, true}, PullOff{1.1, true},
+                                           PullOff{0.5, false}, PullOff{2.0, true}));
+
+}  // namespace
+}  // namespace polygran

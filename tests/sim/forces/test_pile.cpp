@@ -1,0 +1,112 @@
+// Many-particle laws: a pile at rest stays at rest, the result does not
+// depend on the number of threads, blow-ups are reported, and the broad
+// phase misses no pair.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <random>
+
+#include "../../support/test_scenes.h"
+#include "contacts/linked_cells.h"
+#include "core/state_hash.h"
+#include "core/world.h"
+#include "scenes/filling.h"
+
+namespace polygran {
+namespace {
+
+using testing::box;
+
+// A box 12 diameters wide with `rows` rows of 15-gons above its floor.
+World small_pile(int rows, int threads, double k_coh = 0.0, std::uint64_t seed = 7) {
+  WorldSettings s;
+  s.threads = threads;
+  s.law.k_coh = k_coh;
+  World w(s);
+  const double width = 12e-3;
+  w.add_wall("floor", box(-1e-3, -1e-3, width + 1e-3, 0.0));
+  w.add_wall("left", box(-1e-3, 0.0, 0.0, 20e-3));
+  w.add_wall("right", box(width, 0.0, width + 1e-3, 20e-3));
+  ParticleSpec spec;
+  spec.polydispersity = 0.25;
+  SceneRng rng(seed);
+  fill_rows(w, spec, FillRegion{0.0, width, 0.0, rows, 2}, rng);
+  return w;
+}
+
+TEST(Pile, AtRestUnderGravityStaysAtRest) {
+  World w = small_pile(3, 0);
+  // Settle: 0.2 s of falling and damping out.
+  for (int k = 0; k < 100000; ++k) w.step();
+  const std::vector<Vec2> settled = w.particles().position;
+  const double e_settled = w.kinetic_energy();
+  // 1e5 more steps (0.2 s). A pile at rest may only creep by the elastic
+  // readjustment of its springs: bound the drift by 1e-3 of a diameter.
+  for (int k = 0; k < 100000; ++k) w.step();
+  double drift = 0.0;
+  for (int p = 0; p < w.particles().size(); ++p)
+    drift = std::max(drift, (w.particles().position[p] - settled[p]).norm());
+  EXPECT_LT(drift, 1e-6) << "max drift in m over 1e5 steps";
+  // Kinetic energy of the resting pile: far below mg x (a nanometre).
+  const double m = w.particles().mass[0];
+  EXPECT_LT(w.kinetic_energy(), w.particles().size() * m * 9.81 * 1e-9);
+  EXPECT_LT(w.kinetic_energy(), std::max(e_settled, 1e-30) * 10.0);
+}
+
+TEST(Determinism, StateHashIsTheSameForOneAndTwoThreadsAndAcrossRuns) {
+  auto run = [](int threads) {
+    World w = small_pile(4, threads, 1e5);
+    for (int k = 0; k < 3000; ++k) w.step();
+    EXPECT_GT(w.contacts().size() + w.wall_contacts().size(), 0);
+    return state_hash(w);
+  };
+  const std::uint64_t one = run(1);
+  EXPECT_EQ(one, run(2));
+  EXPECT_EQ(one, run(1));
+  EXPECT_EQ(one, run(3));  // an uneven split of the particles
+}
+
+TEST(BlowUp, TooLargeATimeStepStopsWithAMessageNamingStepParticleAndCause) {
+  World w = small_pile(2, 0);
+  w.settings().dt = 2e-4;  // a hundred times the paper's step
+  try {
+    for (int k = 0; k < 100000; ++k) w.step();
+    FAIL() << "the run should have blown up";
+  } catch (const SimulationError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("step "), std::string::npos) << m;
+    EXPECT_NE(m.find("particle "), std::string::npos) << m;
+    EXPECT_NE(m.find("time step"), std::string::npos) << m;
+  }
+}
+
+TEST(LinkedCells, FindEveryPairOfOverlappingBoundingCircles) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 2000;
+  std::vector<Vec2> x(n);
+  std::vector<double> r(n);
+  for (int k = 0; k < n; ++k) {
+    x[k] = Vec2(0.05 * u(rng), 0.03 * u(rng));
+    r[k] = 0.5e-3 * (0.75 + 0.5 * u(rng));
+  }
+  LinkedCells cells;
+  cells.build(x, 1.25 * 0.5e-3);
+  long found = 0, expected = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<int> near;
+    cells.for_each_neighbour(i, x, r, [&](int j) { near.push_back(j); });
+    found += static_cast<long>(near.size());
+    for (int j = i + 1; j < n; ++j) {
+      const bool overlap = (x[i] - x[j]).norm() < r[i] + r[j];
+      expected += overlap;
+      if (overlap) EXPECT_NE(std::find(near.begin(), near.end(), j), near.end()) << i << " " << j;
+    }
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(expected, 100);
+}
+
+}  // namespace
+}  // namespace polygran
