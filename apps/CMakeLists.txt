@@ -1,1 +1,7 @@
-
+add_executable(polygran polygran.cpp)
+target_link_libraries(polygran PRIVATE polygran_sim CLI11::CLI11)
+if(POLYGRAN_BUILD_VIS)
+  target_link_libraries(polygran PRIVATE polygran_vis)
+  target_compile_definitions(polygran PRIVATE POLYGRAN_WITH_VIS=1)
+endif()
+target_compile_options(polygran PRIVATE ${POLYGRAN_WARNINGS})

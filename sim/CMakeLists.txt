@@ -7,9 +7,15 @@ add_library(polygran_sim STATIC
   core/world.cpp
   core/state_hash.cpp
   scenes/filling.cpp
+  scenes/crater.cpp
+  scenes/draining.cpp
+  run/config.cpp
+  run/experiment.cpp
+  run/runner.cpp
+  run/analyze.cpp
 )
 target_include_directories(polygran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(polygran_sim PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(polygran_sim PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_options(polygran_sim PRIVATE ${POLYGRAN_WARNINGS})
 
 # The measurements of the draining crater and the VTK time series / checkpoints

@@ -100,7 +100,11 @@ void World::set_wall_active(int w, bool active) {
 }
 
 int World::thread_count() const {
-  return settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  const int requested = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+  // Below a few hundred particles a step is shorter than the cost of waking
+  // and joining threads; the result does not depend on the count anyway.
+  const int by_size = particles_.size() / std::max(1, settings_.min_particles_per_thread);
+  return std::max(1, std::min(requested, by_size));
 }
 
 namespace {

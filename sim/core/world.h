@@ -29,6 +29,7 @@ struct WorldSettings {
   ContactLaw law;
   BlowUpLimits limits;
   int threads = 0;                     // OpenMP threads; 0: the OpenMP default
+  int min_particles_per_thread = 256;  // fewer threads for small systems
 };
 
 // Thrown when a run blows up or meets an impossible configuration; the

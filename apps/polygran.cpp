@@ -1,0 +1,146 @@
+// polygran: the command line.
+//
+//   polygran run CONFIG [--out DIR] [--set key=value ...]
+//   polygran resume DIR
+//   polygran keys [--markdown]
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "io/checkpoint.h"
+#include "run/analyze.h"
+#include "run/config.h"
+#include "run/runner.h"
+
+namespace fs = std::filesystem;
+using namespace polygran;
+
+namespace {
+
+std::string format_duration(double s) {
+  char buf[64];
+  if (s < 0) return "?";
+  if (s < 120) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 7200) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
+
+// A live line on a terminal; plain log lines otherwise (batch jobs, CI).
+ProgressCallback progress_printer() {
+  const bool tty = isatty(fileno(stderr));
+  return [tty](const Progress& p) {
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "t = %.4f / %.2f s  step %lld  %.0f steps/s  %d particles%s  frames %d  %s  (at most %s left)",
+                  p.time, p.max_time, static_cast<long long>(p.step), p.steps_per_second, p.particles,
+                  p.remaining >= 0 ? (", " + std::to_string(p.remaining) + " over the outlet").c_str() : "",
+                  p.frames, p.status.c_str(), format_duration(p.eta_seconds).c_str());
+    if (tty) std::fprintf(stderr, "\r\033[K%s", line);
+    else std::fprintf(stderr, "%s\n", line);
+    std::fflush(stderr);
+  };
+}
+
+void print_headline_metrics(const analysis::MetricList& metrics) {
+  for (const analysis::Metric& m : metrics) {
+    static const char* headline[] = {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_C",
+                                     "contact_length_mean", "contacts_per_particle_ABC",
+                                     "contact_persistence_all", "contact_persistence_C", "outflow_rate", "clog_detected"};
+    for (const char* h : headline)
+      if (m.name == h) std::cout << "    " << m.name << " = " << m.value.dump() << " " << m.unit << "\n";
+  }
+}
+
+int finish(Run& run, Run::Stop stop) {
+  if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
+  const fs::path dir = run.run_dir();
+  if (stop == Run::Stop::interrupted) {
+    std::cout << "interrupted at t = " << run.world().time() << " s; checkpoint written to "
+              << run.checkpoint_path().string() << "\ncontinue with: polygran resume " << dir.string() << "\n";
+    return 130;
+  }
+  std::cout << "finished at t = " << run.world().time() << " s: " << run.experiment().status() << "\n"
+            << "  time series: " << (dir / "series.pvd").string() << " (" << run.series().frame_count()
+            << " frames)\n"
+            << "  checkpoint:  " << run.checkpoint_path().string() << "\n";
+  if (run.config().boolean("output.analysis")) {
+    const analysis::MetricList metrics = analyze_run(run);
+    std::cout << "  metrics:     " << (dir / "metrics.json").string() << "\n";
+    print_headline_metrics(metrics);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"polygran: 2D DEM of cohesive polygonal particles (Matuttis & Schinner)"};
+  app.require_subcommand(1);
+
+  std::string config_path, out_dir;
+  std::vector<std::string> sets;
+  CLI::App* run = app.add_subcommand("run", "Simulate a configuration, then analyse and render it");
+  run->add_option("config", config_path, "Configuration file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "Run folder (default: runs/<config name>)");
+  run->add_option("--set", sets, "Override a key: --set law.k_coh=2e5 (repeatable)");
+
+  std::string resume_dir;
+  CLI::App* resume = app.add_subcommand("resume", "Continue an interrupted run from its checkpoint");
+  resume->add_option("dir", resume_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
+
+  std::string analyze_dir;
+  CLI::App* analyze = app.add_subcommand("analyze", "Measure a run's final state again (metrics.json, CSV files)");
+  analyze->add_option("dir", analyze_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
+
+  bool markdown = false;
+  CLI::App* keys = app.add_subcommand("keys", "List every configuration key with its default");
+  keys->add_flag("--markdown", markdown, "Print the reference as Markdown (docs/configuration.md)");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*keys) {
+      if (markdown) std::cout << config_reference_markdown();
+      else {
+        Config defaults = parse_config("", "defaults");
+        std::cout << to_toml(defaults);
+      }
+      return 0;
+    }
+    if (*run) {
+      const Config config = load_config(config_path, sets);
+      if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(config_path).stem()).string();
+      Run r = Run::start(config, out_dir);
+      std::cout << "run folder: " << out_dir << " (" << r.world().particles().size() << " particles)\n";
+      return finish(r, r.advance(progress_printer()));
+    }
+    if (*analyze) {
+      const Run r = Run::resume(analyze_dir);
+      const analysis::MetricList metrics = analyze_run(r);
+      std::cout << "metrics: " << (fs::path(analyze_dir) / "metrics.json").string() << "\n";
+      print_headline_metrics(metrics);
+      return 0;
+    }
+    if (*resume) {
+      Run r = Run::resume(resume_dir);
+      std::cout << "resuming " << resume_dir << " at t = " << r.world().time() << " s\n";
+      return finish(r, r.advance(progress_printer()));
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << "polygran: configuration error: " << e.what() << "\n";
+    return 2;
+  } catch (const CheckpointError& e) {
+    std::cerr << "polygran: checkpoint error: " << e.what() << "\n";
+    return 3;
+  } catch (const SimulationError& e) {
+    std::cerr << "\npolygran: the simulation stopped: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "polygran: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,88 @@
+#include "run/analyze.h"
+
+#include "analysis/contacts.h"
+#include "analysis/inputs.h"
+
+namespace polygran {
+
+namespace {
+
+void add_run_metrics(analysis::MetricList& m, const Run& run) {
+  const World& w = run.world();
+  const Config& c = run.config();
+  m.push_back(analysis::metric("k_coh", w.settings().law.k_coh, "N/m"));
+  m.push_back(analysis::metric("k_coh_configured", c.real("law.k_coh"), "N/m"));
+  m.push_back(analysis::metric("time", w.time(), "s"));
+  m.push_back(analysis::metric("steps", static_cast<double>(w.step_count()), "count"));
+  m.push_back(analysis::metric("particles", static_cast<double>(w.particles().size()), "count"));
+  m.push_back(analysis::metric("corners", static_cast<double>(c.integer("particles.corners")), "count"));
+  m.push_back(analysis::metric("polydispersity", c.real("particles.polydispersity"), "1"));
+  m.push_back(analysis::metric("kinetic_energy", w.kinetic_energy(), "J"));
+}
+
+}  // namespace
+
+analysis::CraterMeasurements measure_run_crater(const Run& run) {
+  const World& w = run.world();
+  return analysis::measure_crater(analysis::grains_view(w.particles()),
+                                  analysis::contact_samples(w.contacts(), w.wall_contacts()),
+                                  run.crater()->geometry);
+}
+
+analysis::MetricList analyze_run(const Run& run) {
+  const World& w = run.world();
+  const std::string dir = run.run_dir().string();
+  analysis::MetricList metrics;
+  if (run.crater()) {
+    const auto& crater = dynamic_cast<const CraterExperiment&>(run.experiment());
+    const DrainingProtocol& p = crater.protocol();
+    const analysis::CraterMeasurements m = measure_run_crater(run);
+    const analysis::GrainsView grains = analysis::grains_view(w.particles());
+    const std::vector<analysis::Pair> end_pairs = analysis::contact_pairs(w.contacts());
+    const analysis::PersistenceResult persistence = analysis::persistence(
+        p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
+    analysis::OutflowSeries series{p.series_time(), p.series_below(), p.series_above()};
+    // Outflow after the stopper was removed only.
+    analysis::OutflowSeries after;
+    for (std::size_t k = 0; k < series.t.size(); ++k) {
+      if (p.opening_time() < 0 || series.t[k] < p.opening_time()) continue;
+      after.t.push_back(series.t[k]);
+      after.below.push_back(series.below[k]);
+      after.above.push_back(series.above[k]);
+    }
+    analysis::ClogCriteria clog;
+    clog.hold_time = run.config().real("protocol.clog_time");
+    const analysis::OutflowMeasurements outflow = analysis::measure_outflow(after, clog);
+    metrics = analysis::crater_metrics(m, &persistence, &outflow);
+    add_run_metrics(metrics, run);
+    metrics.push_back(analysis::metric("stopper_opened_at", p.opening_time(), "s"));
+    metrics.push_back(analysis::flag_metric("settled_before_opening", p.settled_by_criterion()));
+    metrics.push_back(analysis::flag_metric("drained", p.outcome() == DrainOutcome::drained));
+    metrics.push_back(analysis::flag_metric("clog_detected", p.clog_detected_time() >= 0.0));
+    metrics.push_back(analysis::metric("clog_detected_at", p.clog_detected_time() >= 0 ? p.clog_detected_time() : analysis::kNaN, "s"));
+    metrics.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.outcome() == DrainOutcome::unclogged));
+    metrics.push_back(analysis::flag_metric("time_limit_reached", p.outcome() == DrainOutcome::time_limit));
+    metrics.push_back(analysis::metric("discharged", static_cast<double>(p.below()), "count"));
+    metrics.push_back(analysis::metric("left_over_outlet", static_cast<double>(p.above_outlet()), "count"));
+    analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);
+    analysis::write_metrics_json(dir + "/metrics.json", metrics);
+    return metrics;
+  }
+  // A pile or a free scene: the contact statistics of the whole system.
+  const std::vector<analysis::ContactSample> samples =
+      analysis::contact_samples(w.contacts(), w.wall_contacts());
+  const double d = analysis::mean_diameter(analysis::grains_view(w.particles()));
+  const analysis::ContactStatistics stats = analysis::contact_statistics(samples, d);
+  add_run_metrics(metrics, run);
+  metrics.push_back(analysis::metric("mean_contact_length", stats.length.mean, "d"));
+  metrics.push_back(analysis::metric("mean_overlap_area", stats.area.mean, "d^2"));
+  metrics.push_back(analysis::metric("contact_count", static_cast<double>(stats.length.count), "count"));
+  const std::vector<int> z = analysis::contacts_per_particle(w.particles().size(), samples);
+  double mean_z = 0.0;
+  for (int k : z) mean_z += k;
+  metrics.push_back(analysis::metric("contacts_per_particle", z.empty() ? 0.0 : mean_z / z.size(), "1"));
+  analysis::write_metrics_json(dir + "/metrics.json", metrics);
+  return metrics;
+}
+
+}  // namespace polygran

@@ -1,0 +1,20 @@
+// The measurements of a run's current state, written into its folder:
+// metrics.json (every scalar with its unit) and the CSV tables of
+// sim/analysis (profiles, spectra, distributions, outflow).
+#pragma once
+
+#include <filesystem>
+
+#include "analysis/crater.h"
+#include "run/runner.h"
+
+namespace polygran {
+
+// Measures the state of `run` now (normally its final state) and writes the
+// files into run.run_dir(). Returns the metrics written to metrics.json.
+analysis::MetricList analyze_run(const Run& run);
+
+// The crater measurements of a run's current state (also used by vis/).
+analysis::CraterMeasurements measure_run_crater(const Run& run);
+
+}  // namespace polygran

@@ -1,0 +1,566 @@
+#include "run/config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace polygran {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+KeySpec real(std::string key, double def, double lo, double hi, std::string unit, std::string doc,
+             bool lo_exclusive = false) {
+  KeySpec k{std::move(key), KeyType::real, def, lo, hi, lo_exclusive, {}, std::move(unit), std::move(doc)};
+  return k;
+}
+KeySpec integer(std::string key, std::int64_t def, double lo, double hi, std::string doc) {
+  return KeySpec{std::move(key), KeyType::integer, def, lo, hi, false, {}, "", std::move(doc)};
+}
+KeySpec boolean(std::string key, bool def, std::string doc) {
+  return KeySpec{std::move(key), KeyType::boolean, def, 0, 0, false, {}, "", std::move(doc)};
+}
+KeySpec choice(std::string key, std::string def, std::vector<std::string> choices, std::string doc) {
+  return KeySpec{std::move(key), KeyType::text, std::move(def), 0, 0, false, std::move(choices), "",
+                 std::move(doc)};
+}
+
+std::vector<KeySpec> make_registry() {
+  return {
+      choice("run.scene", "crater", {"crater", "pile", "free"},
+             "The experiment: the draining crater, a pile settling in a box, or a free scene "
+             "of bodies listed in [[free.particle]] and [[free.wall]]."),
+      integer("run.seed", 1, 0, 9.2e18, "Seed of the scene's random numbers (sizes, orientations, positions)."),
+      integer("run.threads", 0, 0, 1024,
+              "OpenMP threads; 0 uses OMP_NUM_THREADS or all cores. Results do not depend on it."),
+      real("run.max_time", 5.0, 0.0, kInf, "s", "Simulated time after which the run stops in any case.", true),
+
+      real("output.frame_interval", 0.02, 0.0, kInf, "s",
+           "Simulated time between two frames of the VTK time series.", true),
+      real("output.checkpoint_interval", 60.0, 0.1, kInf, "s",
+           "Wall-clock time between two checkpoints (a checkpoint is also written on SIGINT/SIGTERM "
+           "and at the end)."),
+      real("output.progress_interval", 2.0, 0.05, kInf, "s", "Wall-clock time between two progress reports."),
+      integer("output.compression_level", 1, 1, 9, "zlib level of the .vtp frames (1 fastest, 9 smallest)."),
+      boolean("output.analysis", true, "Analyse the final state (metrics.json and CSV files)."),
+      boolean("output.figures", true, "Render the figures of the final state (figures/*.png)."),
+
+      real("law.youngs_modulus", 1e7, 0.0, kInf, "N/m",
+           "Young's modulus Y of the 2D elastic force Y A / l_c (paper: 1e7).", true),
+      real("law.normal_damping", 1.0, 0.0, 1e3, "",
+           "gamma_n of the normal damping gamma_n sqrt(Y m_red) dA/dt / l_c (dimensionless)."),
+      real("law.k_coh", 0.0, 0.0, 1e12, "N/m", "Cohesion strength: F_coh = k_coh l (paper Eq. 0.1)."),
+      real("law.mu", 0.6, 0.0, 100.0, "", "Coulomb friction coefficient, static = dynamic (paper: 0.6)."),
+      real("law.tangential_stiffness_ratio", 0.5, 0.0, 100.0, "",
+           "Tangential spring stiffness as a fraction of the normal contact stiffness Y l / l_c."),
+      real("law.tangential_damping", 1.0, 0.0, 1e3, "",
+           "gamma_t of the tangential damping gamma_t sqrt(m_red k_t) v_t (dimensionless)."),
+      choice("law.force_point", "crossing_midpoint", {"crossing_midpoint", "overlap_centroid"},
+             "Where the contact forces act: the midpoint of the crossing points S1 S2 (paper) or the "
+             "centroid of the overlap polygon."),
+
+      real("integration.dt", 2e-6, 0.0, 1e-2, "s", "Time step (paper: 2e-6).", true),
+      real("integration.gravity", 9.81, 0.0, 1e4, "m/s^2", "Gravitational acceleration, along -y."),
+      real("integration.max_overlap_fraction", 0.05, 0.0, 1.0, "",
+           "An overlap larger than this fraction of the smaller particle's area stops the run as "
+           "blown up.", true),
+      real("integration.max_speed", 100.0, 0.0, kInf, "m/s",
+           "A particle faster than this stops the run as blown up.", true),
+
+      integer("particles.corners", 15, 3, kMaxCorners, "Corners of the regular polygons (paper: 15 or 63)."),
+      real("particles.diameter", 1e-3, 0.0, 10.0, "m",
+           "Particle diameter d = 2 r, r the circumradius (paper: 1 mm).", true),
+      real("particles.polydispersity", 0.0, 0.0, 0.9, "",
+           "Radii uniform in [(1 - p) r, (1 + p) r] (paper's polydisperse series: 0.25)."),
+      real("particles.density", 5000.0, 0.0, kInf, "kg/m^2", "Areal density (paper: 5000).", true),
+
+      real("crater.box_width", 40.0, 0.0, 1e5, "d", "Inner width W of the box, in particle diameters (paper: 160-200).", true),
+      real("crater.fill_height", 30.0, 0.0, 1e5, "d", "Height of the loose initial filling, in particle diameters.", true),
+      real("crater.outlet_width", 10.0, 0.0, 1e5, "d", "Width of the outlet, in particle diameters (paper: 12-40).", true),
+      real("crater.collect_depth", 30.0, 0.0, 1e5, "d",
+           "Depth of the collecting floor (region C) below the box floor, in particle diameters.", true),
+      real("crater.collect_width", 3.0, 1.0, 1e3, "W", "Length of the collecting floor, in box widths."),
+      integer("crater.rows_per_layer", 4, 1, 1e6, "Rows of particles per filling layer (the shaded layers of Figs. 4, 5)."),
+      real("crater.wall_thickness", 2.0, 0.0, 1e3, "d", "Thickness of walls and floors, in particle diameters.", true),
+
+      real("protocol.check_interval", 1e-3, 0.0, kInf, "s",
+           "Simulated time between two looks of the protocol (rest, outflow, clogging).", true),
+      real("protocol.rest_kinetic_energy", 1e-9, 0.0, kInf, "J",
+           "Mean kinetic energy per particle below which the system counts as at rest.", true),
+      real("protocol.settle_hold", 0.02, 0.0, kInf, "s", "Time at rest before the stopper is removed."),
+      real("protocol.max_settle_time", 1.0, 0.0, kInf, "s", "The stopper is removed at the latest then."),
+      real("protocol.static_hold", 0.05, 0.0, kInf, "s", "Time at rest after which a run is static and ends."),
+      real("protocol.clog_time", 0.1, 0.0, kInf, "s",
+           "Time without outflow, with material over the outlet, after which the outlet counts as clogged.", true),
+      boolean("protocol.unclog", false,
+              "On a clog, set k_coh = 0 and go on, reporting whether the flow resumes (paper Fig. 8)."),
+      integer("protocol.unclog_particles", 3, 1, 1e9,
+              "Particles that must leave after k_coh = 0 for the flow to count as resumed."),
+
+      real("pile.width", 20.0, 0.0, 1e5, "d", "Inner width of the pile's box, in particle diameters.", true),
+      integer("pile.rows", 10, 1, 1e6, "Rows of particles dropped into the box."),
+      integer("pile.rows_per_layer", 2, 1, 1e6, "Rows per filling layer."),
+  };
+}
+
+const KeySpec* find_key(const std::string& key) {
+  for (const KeySpec& k : config_keys())
+    if (k.key == key) return &k;
+  return nullptr;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string type_name(KeyType t) {
+  switch (t) {
+    case KeyType::boolean: return "a boolean (true or false)";
+    case KeyType::integer: return "an integer";
+    case KeyType::real: return "a number";
+    case KeyType::text: return "a string";
+  }
+  return "?";
+}
+
+std::string node_type_name(const toml::node& n) {
+  if (n.is_string()) return "a string";
+  if (n.is_integer()) return "an integer";
+  if (n.is_floating_point()) return "a number";
+  if (n.is_boolean()) return "a boolean";
+  if (n.is_array()) return "an array";
+  if (n.is_table()) return "a table";
+  return "a date or time";
+}
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os << std::setprecision(17) << v;
+  std::string s = os.str();
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
+  return s;
+}
+
+std::string value_text(const ConfigValue& v) {
+  if (std::holds_alternative<bool>(v)) return std::get<bool>(v) ? "true" : "false";
+  if (std::holds_alternative<std::int64_t>(v)) return std::to_string(std::get<std::int64_t>(v));
+  if (std::holds_alternative<double>(v)) return format_number(std::get<double>(v));
+  std::ostringstream os;
+  os << toml::value<std::string>(std::get<std::string>(v));
+  return os.str();
+}
+
+std::string range_text(const KeySpec& k) {
+  if (!k.choices.empty()) {
+    std::string s = "one of";
+    for (const auto& c : k.choices) s += " \"" + c + "\"";
+    return s;
+  }
+  std::ostringstream os;
+  const bool lo = k.min > -1e300, hi = k.max < 1e300 && std::isfinite(k.max);
+  if (lo && hi) os << (k.min_exclusive ? "(" : "[") << k.min << ", " << k.max << "]";
+  else if (lo) os << (k.min_exclusive ? "> " : ">= ") << k.min;
+  else if (hi) os << "<= " << k.max;
+  return os.str();
+}
+
+std::string where(const std::string& source, const toml::node& n) {
+  std::ostringstream os;
+  os << source;
+  if (n.source().begin.line > 0) os << ":" << n.source().begin.line;
+  return os.str();
+}
+
+// Converts and checks one value against its key.
+ConfigValue convert(const KeySpec& k, const toml::node& n, const std::string& at) {
+  auto fail = [&](const std::string& what) {
+    throw ConfigError(at + ": key '" + k.key + "' " + what);
+  };
+  ConfigValue v;
+  switch (k.type) {
+    case KeyType::boolean:
+      if (!n.is_boolean()) fail("is " + node_type_name(n) + "; expected " + type_name(k.type));
+      v = n.as_boolean()->get();
+      break;
+    case KeyType::integer:
+      if (!n.is_integer()) fail("is " + node_type_name(n) + "; expected " + type_name(k.type));
+      v = n.as_integer()->get();
+      break;
+    case KeyType::real:
+      if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
+      else if (n.is_floating_point()) v = n.as_floating_point()->get();
+      else fail("is " + node_type_name(n) + "; expected " + type_name(k.type));
+      break;
+    case KeyType::text:
+      if (!n.is_string()) fail("is " + node_type_name(n) + "; expected " + type_name(k.type));
+      v = n.as_string()->get();
+      break;
+  }
+  if (k.type == KeyType::integer || k.type == KeyType::real) {
+    const double x = k.type == KeyType::integer ? static_cast<double>(std::get<std::int64_t>(v))
+                                                 : std::get<double>(v);
+    const bool below = k.min_exclusive ? !(x > k.min) : !(x >= k.min);
+    if (!std::isfinite(x) || below || x > k.max) {
+      std::ostringstream os;
+      os << "= " << value_text(v) << " is out of range; expected " << range_text(k);
+      if (!k.unit.empty()) os << " (" << k.unit << ")";
+      fail(os.str());
+    }
+  }
+  if (!k.choices.empty() &&
+      std::find(k.choices.begin(), k.choices.end(), std::get<std::string>(v)) == k.choices.end())
+    fail("= " + value_text(v) + " is not allowed; expected " + range_text(k));
+  return v;
+}
+
+Vec2 read_pair(const toml::node& n, const std::string& at, const std::string& key) {
+  const toml::array* a = n.as_array();
+  if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+    throw ConfigError(at + ": key '" + key + "' must be an array of two numbers [x, y]");
+  return Vec2((*a)[0].value<double>().value(), (*a)[1].value<double>().value());
+}
+
+FreeBody read_body(const toml::table& t, const std::string& source, const std::string& table,
+                   bool is_wall) {
+  FreeBody b;
+  const std::string at = where(source, t);
+  bool has_points = false, has_polygon = false;
+  int corners = 0;
+  double radius = 0.0, angle = 0.0;
+  Vec2 centre = Vec2::Zero();
+  const std::vector<std::string> allowed =
+      is_wall ? std::vector<std::string>{"points", "name"}
+              : std::vector<std::string>{"points", "corners", "radius", "centre", "angle", "velocity",
+                                         "angular_velocity", "density", "layer"};
+  for (auto&& [key, node] : t) {
+    const std::string k(key.str());
+    const std::string here = where(source, node);
+    const std::string full = table + "." + k;
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      std::string options;
+      for (const auto& a : allowed) options += " " + a;
+      throw ConfigError(here + ": unknown key '" + full + "'; expected one of:" + options);
+    }
+    if (k == "points") {
+      const toml::array* a = node.as_array();
+      if (!a) throw ConfigError(here + ": key '" + full + "' must be an array of [x, y] points");
+      for (const toml::node& p : *a) b.corners.push_back(read_pair(p, here, full));
+      has_points = true;
+    } else if (k == "name") {
+      if (!node.is_string()) throw ConfigError(here + ": key '" + full + "' must be a string");
+      b.name = node.as_string()->get();
+    } else if (k == "corners" || k == "layer") {
+      if (!node.is_integer()) throw ConfigError(here + ": key '" + full + "' must be an integer");
+      (k == "corners" ? corners : b.layer) = static_cast<int>(node.as_integer()->get());
+      has_polygon = has_polygon || k == "corners";
+    } else if (k == "centre" || k == "velocity") {
+      (k == "centre" ? centre : b.velocity) = read_pair(node, here, full);
+    } else {
+      if (!node.is_number()) throw ConfigError(here + ": key '" + full + "' must be a number");
+      const double x = node.value<double>().value();
+      if (k == "radius") radius = x;
+      else if (k == "angle") angle = x;
+      else if (k == "angular_velocity") b.angular_velocity = x;
+      else if (k == "density") b.density = x;
+    }
+  }
+  if (has_points == has_polygon)
+    throw ConfigError(at + ": a " + table +
+                      " needs either points = [[x, y], ...] or corners, radius and centre");
+  if (has_polygon) {
+    if (corners < 3 || corners > kMaxCorners || !(radius > 0.0))
+      throw ConfigError(at + ": " + table + " needs corners in [3, " + std::to_string(kMaxCorners) +
+                        "] and radius > 0, got corners = " + std::to_string(corners) +
+                        ", radius = " + std::to_string(radius));
+    for (int m = 0; m < corners; ++m) {
+      const double a = angle + 2.0 * M_PI * m / corners;
+      b.corners.push_back(centre + radius * Vec2(std::cos(a), std::sin(a)));
+    }
+  }
+  return b;
+}
+
+void overlay(Config& c, const toml::table& root, const std::string& source) {
+  for (auto&& [tkey, tnode] : root) {
+    const std::string table(tkey.str());
+    if (table == "free") {
+      const toml::table* ft = tnode.as_table();
+      if (!ft) throw ConfigError(where(source, tnode) + ": 'free' must be a table");
+      for (auto&& [k, n] : *ft) {
+        const std::string key(k.str());
+        const toml::array* arr = n.as_array();
+        if ((key != "particle" && key != "wall") || !arr || !arr->is_array_of_tables())
+          throw ConfigError(where(source, n) + ": unknown key 'free." + key +
+                            "'; expected [[free.particle]] or [[free.wall]] tables");
+        for (const toml::node& body : *arr)
+          (key == "wall" ? c.free_walls : c.free_particles)
+              .push_back(read_body(*body.as_table(), source, "free." + key, key == "wall"));
+      }
+      continue;
+    }
+    const toml::table* t = tnode.as_table();
+    if (!t) {
+      throw ConfigError(where(source, tnode) + ": unknown key '" + table +
+                        "' at the top level; expected a table such as [" +
+                        nearest_key(table).substr(0, nearest_key(table).find('.')) + "]");
+    }
+    for (auto&& [k, n] : *t) {
+      const std::string key = table + "." + std::string(k.str());
+      const KeySpec* spec = find_key(key);
+      if (!spec)
+        throw ConfigError(where(source, n) + ": unknown key '" + key + "'; did you mean '" +
+                          nearest_key(key) + "'?");
+      c.values[key] = convert(*spec, n, where(source, n));
+    }
+  }
+}
+
+void apply_override(Config& c, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set " + assignment + ": expected key=value, e.g. law.k_coh=2e5");
+  const std::string key = assignment.substr(0, eq);
+  const KeySpec* spec = find_key(key);
+  if (!spec)
+    throw ConfigError("--set " + assignment + ": unknown key '" + key + "'; did you mean '" +
+                      nearest_key(key) + "'?");
+  std::string value = assignment.substr(eq + 1);
+  // A bare word for a text key is taken as that string.
+  if (spec->type == KeyType::text && (value.empty() || value.front() != '"')) value = "\"" + value + "\"";
+  toml::table t;
+  try {
+    t = toml::parse("v = " + value);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError("--set " + assignment + ": the value is not valid TOML (" +
+                      std::string(e.description()) + ")");
+  }
+  c.values[key] = convert(*spec, *t.get("v"), "--set " + assignment);
+}
+
+void check_consistency(const Config& c) {
+  // Impossible crater geometry is refused before anything is written.
+  if (c.text("run.scene") == "crater") {
+    const double box = c.real("crater.box_width"), outlet = c.real("crater.outlet_width");
+    const double largest = 1.0 + c.real("particles.polydispersity");
+    if (outlet > box - 2.0 * largest)
+      throw ConfigError(c.source + ": key 'crater.outlet_width' = " + format_number(outlet) +
+                        " leaves no floor in a box of crater.box_width = " + format_number(box) +
+                        "; expected at most " + format_number(box - 2.0 * largest));
+    if (c.real("crater.fill_height") < 2.1 * largest)
+      throw ConfigError(c.source + ": key 'crater.fill_height' = " +
+                        format_number(c.real("crater.fill_height")) +
+                        " holds no row of particles; expected at least " + format_number(2.1 * largest));
+    if (box < 2.1 * largest)
+      throw ConfigError(c.source + ": key 'crater.box_width' = " + format_number(box) +
+                        " holds no particle; expected at least " + format_number(2.1 * largest));
+  }
+  if (c.text("run.scene") == "pile" && c.real("pile.width") < 2.1 * (1.0 + c.real("particles.polydispersity")))
+    throw ConfigError(c.source + ": key 'pile.width' = " + format_number(c.real("pile.width")) +
+                      " holds no particle; expected at least " +
+                      format_number(2.1 * (1.0 + c.real("particles.polydispersity"))));
+  if (c.text("run.scene") == "free" && c.free_particles.empty())
+    throw ConfigError(c.source + ": run.scene = \"free\" needs at least one [[free.particle]]");
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& config_keys() {
+  static const std::vector<KeySpec> registry = make_registry();
+  return registry;
+}
+
+std::string nearest_key(const std::string& key) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  const auto dot = key.find('.');
+  const std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
+  const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+  for (const KeySpec& k : config_keys()) {
+    // Compare with the full key, with its last part (a key put in the wrong
+    // table still finds its home), and count a key that starts with what was
+    // typed as nearly equal (an abbreviation).
+    const std::string k_table = k.key.substr(0, k.key.find('.'));
+    const std::string k_leaf = k.key.substr(k_table.size() + 1);
+    std::size_t d = std::min(edit_distance(key, k.key),
+                             edit_distance(leaf, k_leaf) + (k_table == table ? 0 : 2));
+    if (k_table == table && k_leaf.rfind(leaf, 0) == 0) d = std::min<std::size_t>(d, 1);
+    if (d < best_d) {
+      best_d = d;
+      best = k.key;
+    }
+  }
+  return best;
+}
+
+double Config::real(const std::string& key) const { return std::get<double>(values.at(key)); }
+std::int64_t Config::integer(const std::string& key) const {
+  return std::get<std::int64_t>(values.at(key));
+}
+bool Config::boolean(const std::string& key) const { return std::get<bool>(values.at(key)); }
+const std::string& Config::text(const std::string& key) const {
+  return std::get<std::string>(values.at(key));
+}
+
+Config parse_config(const std::string& text, const std::string& source,
+                    const std::vector<std::string>& overrides) {
+  Config c;
+  c.source = source;
+  for (const KeySpec& k : config_keys()) c.values[k.key] = k.default_value;
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+       << ": TOML syntax error: " << e.description();
+    throw ConfigError(os.str());
+  }
+  overlay(c, root, source);
+  for (const std::string& o : overrides) apply_override(c, o);
+  check_consistency(c);
+  return c;
+}
+
+Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the configuration file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_config(text.str(), path, overrides);
+}
+
+std::string to_toml(const Config& c) {
+  std::ostringstream os;
+  os << "# Resolved polygran configuration: every key, defaults included.\n";
+  std::string table;
+  for (const KeySpec& k : config_keys()) {
+    const std::string t = k.key.substr(0, k.key.find('.'));
+    if (t != table) {
+      os << "\n[" << t << "]\n";
+      table = t;
+    }
+    os << k.key.substr(t.size() + 1) << " = " << value_text(c.values.at(k.key)) << "\n";
+  }
+  auto points = [&](const FreeBody& b) {
+    os << "points = [";
+    for (std::size_t m = 0; m < b.corners.size(); ++m)
+      os << (m ? ", " : "") << "[" << format_number(b.corners[m].x()) << ", "
+         << format_number(b.corners[m].y()) << "]";
+    os << "]\n";
+  };
+  for (const FreeBody& b : c.free_particles) {
+    os << "\n[[free.particle]]\n";
+    points(b);
+    os << "velocity = [" << format_number(b.velocity.x()) << ", " << format_number(b.velocity.y())
+       << "]\nangular_velocity = " << format_number(b.angular_velocity) << "\n";
+    if (b.density > 0) os << "density = " << format_number(b.density) << "\n";
+    os << "layer = " << b.layer << "\n";
+  }
+  for (const FreeBody& b : c.free_walls) {
+    os << "\n[[free.wall]]\n";
+    points(b);
+    if (!b.name.empty()) os << "name = " << value_text(b.name) << "\n";
+  }
+  return os.str();
+}
+
+std::string config_reference_markdown() {
+  std::ostringstream os;
+  os << "# Configuration reference\n\n"
+        "Every key polygran accepts, with its default. Generated from the registry in\n"
+        "`sim/run/config.cpp` (`polygran keys --markdown`); a test keeps this file and the\n"
+        "registry equal. Lengths marked `d` are in particle diameters.\n";
+  std::string table;
+  for (const KeySpec& k : config_keys()) {
+    const std::string t = k.key.substr(0, k.key.find('.'));
+    if (t != table) {
+      os << "\n## [" << t << "]\n\n| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+      table = t;
+    }
+    const char* type = k.type == KeyType::boolean ? "bool"
+                       : k.type == KeyType::integer ? "integer"
+                       : k.type == KeyType::real    ? "number"
+                                                    : "string";
+    std::string range = range_text(k);
+    os << "| `" << k.key << "` | " << type << " | `" << value_text(k.default_value) << "` | " << range
+       << " | " << k.unit << " | " << k.doc << " |\n";
+  }
+  os << "\n## [[free.particle]] and [[free.wall]]\n\n"
+        "A free scene (`run.scene = \"free\"`) lists its bodies as arrays of tables. A particle is\n"
+        "either `points = [[x, y], ...]` (counter-clockwise, convex, m) or a regular polygon\n"
+        "`corners`, `radius` (circumradius, m), `centre = [x, y]` and `angle` (rad, of corner 0);\n"
+        "optional `velocity = [vx, vy]` (m/s), `angular_velocity` (rad/s), `density` (kg/m^2,\n"
+        "default `particles.density`) and `layer`. A wall has `points` and an optional `name`.\n";
+  return os.str();
+}
+
+WorldSettings Config::world_settings() const {
+  WorldSettings s;
+  s.dt = real("integration.dt");
+  s.gravity = Vec2(0.0, -real("integration.gravity"));
+  s.threads = static_cast<int>(integer("run.threads"));
+  s.limits.max_overlap_fraction = real("integration.max_overlap_fraction");
+  s.limits.max_speed = real("integration.max_speed");
+  ContactLaw& law = s.law;
+  law.youngs_modulus = real("law.youngs_modulus");
+  law.normal_damping = real("law.normal_damping");
+  law.k_coh = real("law.k_coh");
+  law.mu = real("law.mu");
+  law.tangential_stiffness_ratio = real("law.tangential_stiffness_ratio");
+  law.tangential_damping = real("law.tangential_damping");
+  law.force_point = text("law.force_point") == "overlap_centroid" ? ForcePoint::overlap_centroid
+                                                                  : ForcePoint::crossing_midpoint;
+  return s;
+}
+
+ParticleSpec Config::particle_spec() const {
+  ParticleSpec p;
+  p.corners = static_cast<int>(integer("particles.corners"));
+  p.radius = 0.5 * real("particles.diameter");
+  p.polydispersity = real("particles.polydispersity");
+  p.density = real("particles.density");
+  return p;
+}
+
+CraterConfig Config::crater() const {
+  CraterConfig c;
+  c.particles = particle_spec();
+  c.box_width = real("crater.box_width");
+  c.fill_height = real("crater.fill_height");
+  c.outlet_width = real("crater.outlet_width");
+  c.collect_depth = real("crater.collect_depth");
+  c.collect_width = real("crater.collect_width");
+  c.rows_per_layer = static_cast<int>(integer("crater.rows_per_layer"));
+  c.wall_thickness = real("crater.wall_thickness");
+  return c;
+}
+
+DrainingCriteria Config::draining() const {
+  DrainingCriteria d;
+  d.check_interval = real("protocol.check_interval");
+  d.rest_kinetic_energy = real("protocol.rest_kinetic_energy");
+  d.settle_hold = real("protocol.settle_hold");
+  d.max_settle_time = real("protocol.max_settle_time");
+  d.static_hold = real("protocol.static_hold");
+  d.clog_time = real("protocol.clog_time");
+  d.unclog = boolean("protocol.unclog");
+  d.unclog_particles = static_cast<int>(integer("protocol.unclog_particles"));
+  d.max_time = real("run.max_time");
+  return d;
+}
+
+}  // namespace polygran

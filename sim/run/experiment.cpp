@@ -1,0 +1,41 @@
+#include "run/experiment.h"
+
+#include <nlohmann/json.hpp>
+
+namespace polygran {
+
+std::string CraterExperiment::status() const {
+  std::string s = to_string(protocol_.phase());
+  if (protocol_.phase() == DrainPhase::done) s += " (" + std::string(to_string(protocol_.outcome())) + ")";
+  return s;
+}
+
+void SettlingExperiment::after_step(World& world) {
+  if (done_ || world.time() + 1e-12 < next_check_) return;
+  next_check_ = world.time() + check_interval_;
+  const int n = world.particles().size();
+  at_rest_ = n == 0 || world.kinetic_energy() / n < rest_energy_;
+  if (!at_rest_) rest_since_ = -1.0;
+  else if (rest_since_ < 0) rest_since_ = world.time();
+  done_ = (at_rest_ && world.time() - rest_since_ >= static_hold_) || world.time() >= max_time_;
+}
+
+std::string SettlingExperiment::status() const {
+  return done_ ? (at_rest_ ? "done (at rest)" : "done (time limit)") : (at_rest_ ? "at rest" : "settling");
+}
+
+std::string SettlingExperiment::state_json() const {
+  return nlohmann::json{{"next_check", next_check_}, {"rest_since", rest_since_},
+                        {"at_rest", at_rest_}, {"done", done_}}
+      .dump();
+}
+
+void SettlingExperiment::restore_state(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  next_check_ = j.at("next_check").get<double>();
+  rest_since_ = j.at("rest_since").get<double>();
+  at_rest_ = j.at("at_rest").get<bool>();
+  done_ = j.at("done").get<bool>();
+}
+
+}  // namespace polygran

@@ -1,0 +1,197 @@
+#include "run/runner.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/checkpoint.h"
+#include "io/interrupt.h"
+#include "scenes/filling.h"
+
+namespace polygran {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+}
+
+std::unique_ptr<Experiment> make_experiment(const Config& c, const std::optional<CraterScene>& crater) {
+  if (crater) return std::make_unique<CraterExperiment>(*crater, c.draining());
+  return std::make_unique<SettlingExperiment>(c.real("protocol.check_interval"),
+                                              c.real("protocol.rest_kinetic_energy"),
+                                              c.real("protocol.static_hold"), c.real("run.max_time"));
+}
+
+nlohmann::json crater_json(const CraterScene& s) {
+  const auto& g = s.geometry;
+  return {{"x_left", g.x_left}, {"x_right", g.x_right}, {"y_floor", g.y_floor},
+          {"x_outlet_left", g.x_outlet_left}, {"x_outlet_right", g.x_outlet_right},
+          {"y_collect", g.y_collect}, {"x_collect_left", g.x_collect_left},
+          {"x_collect_right", g.x_collect_right}, {"stopper", s.stopper},
+          {"diameter", s.diameter}, {"particle_count", s.particle_count}};
+}
+
+CraterScene crater_from_json(const nlohmann::json& j) {
+  CraterScene s;
+  auto& g = s.geometry;
+  g.x_left = j.at("x_left");
+  g.x_right = j.at("x_right");
+  g.y_floor = j.at("y_floor");
+  g.x_outlet_left = j.at("x_outlet_left");
+  g.x_outlet_right = j.at("x_outlet_right");
+  g.y_collect = j.at("y_collect");
+  g.x_collect_left = j.at("x_collect_left");
+  g.x_collect_right = j.at("x_collect_right");
+  s.stopper = j.at("stopper");
+  s.diameter = j.at("diameter");
+  s.particle_count = j.at("particle_count");
+  return s;
+}
+
+}  // namespace
+
+std::optional<CraterScene> build_scene(const Config& c, World& world) {
+  SceneRng rng(static_cast<std::uint64_t>(c.integer("run.seed")));
+  const std::string scene = c.text("run.scene");
+  try {
+    if (scene == "crater") return build_crater(world, c.crater(), rng);
+    const ParticleSpec spec = c.particle_spec();
+    if (scene == "pile") {
+      const double d = 2.0 * spec.radius, width = c.real("pile.width") * d, t = 2.0 * d;
+      const int rows = static_cast<int>(c.integer("pile.rows"));
+      const double height = (rows * 2.1 * max_radius(spec)) + 5.0 * d;
+      world.add_wall("floor", rectangle(-t, -t, width + t, 0.0));
+      world.add_wall("left wall", rectangle(-t, 0.0, 0.0, height));
+      world.add_wall("right wall", rectangle(width, 0.0, width + t, height));
+      fill_rows(world, spec, FillRegion{0.0, width, 0.0, rows, static_cast<int>(c.integer("pile.rows_per_layer"))},
+                rng);
+      return std::nullopt;
+    }
+    for (std::size_t k = 0; k < c.free_walls.size(); ++k) {
+      const FreeBody& b = c.free_walls[k];
+      world.add_wall(b.name.empty() ? "wall " + std::to_string(k) : b.name, b.corners);
+    }
+    for (const FreeBody& b : c.free_particles)
+      world.add_particle(b.corners, b.density > 0 ? b.density : spec.density, b.velocity,
+                         b.angular_velocity, b.layer);
+    return std::nullopt;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(c.source + ": " + e.what());
+  }
+}
+
+Run Run::start(const Config& config, const fs::path& run_dir) {
+  Run r;
+  r.config_ = config;
+  r.run_dir_ = run_dir;
+  r.world_ = std::make_unique<World>(config.world_settings());
+  r.crater_ = build_scene(config, *r.world_);
+  r.world_->compute_forces();  // an impossible start (overlapping bodies) fails here, before any file
+  r.experiment_ = make_experiment(config, r.crater_);
+  if (fs::exists(run_dir / "series.pvd") || fs::exists(run_dir / "checkpoint.pgc"))
+    throw ConfigError(run_dir.string() +
+                      ": this folder already holds a run; choose another output folder or "
+                      "continue it with 'polygran resume " + run_dir.string() + "'");
+  fs::create_directories(run_dir);
+  write_file_atomically(run_dir / "config.toml", to_toml(config));
+  VtkSeriesOptions options;
+  options.compression_level = static_cast<int>(config.integer("output.compression_level"));
+  r.series_ = std::make_unique<VtkSeries>(VtkSeries::create(run_dir, options));
+  r.write_frame();
+  return r;
+}
+
+Run Run::resume(const fs::path& run_dir) {
+  Run r;
+  r.run_dir_ = run_dir;
+  r.config_ = load_config((run_dir / "config.toml").string());
+  r.world_ = std::make_unique<World>(r.config_.world_settings());
+  const std::string state = load_checkpoint(run_dir / "checkpoint.pgc", *r.world_);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(state);
+    if (j.contains("crater")) r.crater_ = crater_from_json(j.at("crater"));
+    r.experiment_ = make_experiment(r.config_, r.crater_);
+    r.experiment_->restore_state(j.at("experiment").get<std::string>());
+    r.next_frame_time_ = j.at("next_frame_time").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw CheckpointError((run_dir / "checkpoint.pgc").string() +
+                          ": the run state is not what this version writes (" + e.what() + ")");
+  }
+  VtkSeriesOptions options;
+  options.compression_level = static_cast<int>(r.config_.integer("output.compression_level"));
+  r.series_ = std::make_unique<VtkSeries>(VtkSeries::resume(run_dir, j.at("frames").get<int>(), options));
+  return r;
+}
+
+std::string Run::run_state() const {
+  nlohmann::json j;
+  j["experiment"] = experiment_->state_json();
+  j["next_frame_time"] = next_frame_time_;
+  j["frames"] = series_->frame_count();
+  if (crater_) j["crater"] = crater_json(*crater_);
+  return j.dump();
+}
+
+void Run::write_checkpoint() const {
+  polygran::write_checkpoint(checkpoint_path(), *world_, run_state());
+}
+
+void Run::write_frame() {
+  series_->write_frame(*world_);
+  const double interval = config_.real("output.frame_interval");
+  // Frames sit on the grid k * interval of simulated time.
+  next_frame_time_ = (std::floor(world_->time() / interval + 1e-9) + 1.0) * interval;
+}
+
+Run::Stop Run::advance(const ProgressCallback& progress) {
+  using clock = std::chrono::steady_clock;
+  install_interrupt_handlers();
+  const double checkpoint_every = config_.real("output.checkpoint_interval");
+  const double progress_every = config_.real("output.progress_interval");
+  const double max_time = config_.real("run.max_time");
+  const double dt = world_->settings().dt;
+  auto last_checkpoint = clock::now(), last_report = clock::now();
+  std::int64_t steps_at_report = world_->step_count();
+  World& w = *world_;
+  while (!experiment_->done() && w.time() < max_time) {
+    w.step();
+    experiment_->after_step(w);
+    if (w.time() >= next_frame_time_ - 0.5 * dt) write_frame();
+    if (interrupt_requested()) {
+      write_checkpoint();
+      clear_interrupt();
+      return Stop::interrupted;
+    }
+    if ((w.step_count() & 63) != 0) continue;
+    const auto now = clock::now();
+    if (std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint_every) {
+      write_checkpoint();
+      last_checkpoint = now;
+    }
+    const double since_report = std::chrono::duration<double>(now - last_report).count();
+    if (progress && since_report >= progress_every) {
+      Progress p;
+      p.time = w.time();
+      p.max_time = max_time;
+      p.step = w.step_count();
+      p.steps_per_second = (w.step_count() - steps_at_report) / since_report;
+      p.eta_seconds = p.steps_per_second > 0 ? (max_time - w.time()) / dt / p.steps_per_second : -1.0;
+      p.particles = w.particles().size();
+      p.remaining = experiment_->remaining();
+      p.frames = series_->frame_count();
+      p.status = experiment_->status();
+      progress(p);
+      last_report = now;
+      steps_at_report = w.step_count();
+    }
+  }
+  if (series_->frame_times().empty() || series_->frame_times().back() < w.time()) write_frame();
+  write_checkpoint();
+  return Stop::finished;
+}
+
+}  // namespace polygran

@@ -1,0 +1,78 @@
+#include "scenes/crater.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "scenes/filling.h"
+
+namespace polygran {
+
+namespace {
+
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+}
+
+void require(bool ok, const std::string& key, const std::string& what) {
+  if (!ok) throw std::invalid_argument("crater." + key + ": " + what);
+}
+
+}  // namespace
+
+CraterScene build_crater(World& world, const CraterConfig& c, SceneRng& rng) {
+  const double d = 2.0 * c.particles.radius;
+  const double largest = 2.0 * max_radius(c.particles) / d;  // largest diameter, in d
+  require(c.box_width > 0, "box_width", "must be positive, got " + std::to_string(c.box_width));
+  require(c.outlet_width > 0, "outlet_width",
+          "must be positive, got " + std::to_string(c.outlet_width));
+  require(c.outlet_width <= c.box_width - 2.0 * largest, "outlet_width",
+          "an outlet of " + std::to_string(c.outlet_width) + " d leaves no floor in a box of " +
+              std::to_string(c.box_width) + " d; expected at most box_width - " +
+              std::to_string(2.0 * largest) + " d");
+  require(c.fill_height >= 2.1 * largest, "fill_height",
+          "a filling of " + std::to_string(c.fill_height) +
+              " d holds no row of particles; expected at least " + std::to_string(2.1 * largest) + " d");
+  require(c.collect_depth >= 2.0 * largest, "collect_depth",
+          "must leave room for the particles under the outlet, got " + std::to_string(c.collect_depth) + " d");
+  require(c.collect_width >= 1.0, "collect_width",
+          "must be at least the box width (1), got " + std::to_string(c.collect_width));
+
+  const double W = c.box_width * d, w = c.outlet_width * d, t = c.wall_thickness * d;
+  const double D = c.collect_depth * d;
+  const double wall_top = (c.fill_height + 5.0) * d;
+  const double x_ol = 0.5 * (W - w), x_or = 0.5 * (W + w);
+  const double half_collect = 0.5 * c.collect_width * W;
+  const double x_cl = 0.5 * W - half_collect, x_cr = 0.5 * W + half_collect;
+
+  world.add_wall("left wall", rectangle(-t, 0.0, 0.0, wall_top));
+  world.add_wall("right wall", rectangle(W, 0.0, W + t, wall_top));
+  world.add_wall("floor left", rectangle(-t, -t, x_ol, 0.0));
+  world.add_wall("floor right", rectangle(x_or, -t, W + t, 0.0));
+  CraterScene scene;
+  scene.stopper = world.add_wall("stopper", rectangle(x_ol, -t, x_or, 0.0));
+  world.add_wall("collecting floor", rectangle(x_cl - t, -D - t, x_cr + t, -D));
+  // Low walls at the ends of the collecting floor keep a wide heap on it.
+  const double rim = std::min(0.5 * D, 10.0 * d);
+  world.add_wall("collecting left rim", rectangle(x_cl - t, -D, x_cl, -D + rim));
+  world.add_wall("collecting right rim", rectangle(x_cr, -D, x_cr + t, -D + rim));
+
+  const double pitch = 2.1 * max_radius(c.particles);
+  FillRegion region{0.0, W, 0.0, static_cast<int>(std::floor(c.fill_height * d / pitch)),
+                    c.rows_per_layer};
+  scene.particle_count = fill_rows(world, c.particles, region, rng);
+
+  scene.diameter = d;
+  analysis::CraterGeometry& g = scene.geometry;
+  g.x_left = 0.0;
+  g.x_right = W;
+  g.y_floor = 0.0;
+  g.x_outlet_left = x_ol;
+  g.x_outlet_right = x_or;
+  g.y_collect = -D;
+  g.x_collect_left = x_cl;
+  g.x_collect_right = x_cr;
+  return scene;
+}
+
+}  // namespace polygran

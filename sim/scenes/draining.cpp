@@ -1,0 +1,155 @@
+#include "scenes/draining.h"
+
+#include <nlohmann/json.hpp>
+
+namespace polygran {
+
+const char* to_string(DrainPhase p) {
+  switch (p) {
+    case DrainPhase::settling: return "settling";
+    case DrainPhase::draining: return "draining";
+    case DrainPhase::unclogging: return "unclogging";
+    case DrainPhase::done: return "done";
+  }
+  return "?";
+}
+
+const char* to_string(DrainOutcome o) {
+  switch (o) {
+    case DrainOutcome::running: return "running";
+    case DrainOutcome::drained: return "drained";
+    case DrainOutcome::clogged: return "clogged";
+    case DrainOutcome::unclogged: return "unclogged";
+    case DrainOutcome::still_clogged: return "still_clogged";
+    case DrainOutcome::time_limit: return "time_limit";
+  }
+  return "?";
+}
+
+DrainingProtocol::DrainingProtocol(const CraterScene& scene, const DrainingCriteria& criteria)
+    : scene_(scene), criteria_(criteria) {}
+
+void DrainingProtocol::count(const World& world, int& below, int& above) const {
+  const auto& g = scene_.geometry;
+  // The column over the outlet, one diameter in from its edges, so that the
+  // foot of a heap resting on the floor beside the outlet does not count.
+  const double x0 = g.x_outlet_left + scene_.diameter, x1 = g.x_outlet_right - scene_.diameter;
+  below = above = 0;
+  for (const Vec2& x : world.particles().position) {
+    if (x.y() < g.y_floor) ++below;
+    else if (x.x() > x0 && x.x() < x1) ++above;
+  }
+}
+
+void DrainingProtocol::finish(DrainOutcome outcome) {
+  outcome_ = outcome;
+  phase_ = DrainPhase::done;
+}
+
+void DrainingProtocol::after_step(World& world) {
+  if (phase_ == DrainPhase::done || world.time() + 1e-12 < next_check_) return;
+  next_check_ = world.time() + criteria_.check_interval;
+  const double t = world.time();
+  const int n = world.particles().size();
+  const bool at_rest = n == 0 || world.kinetic_energy() / n < criteria_.rest_kinetic_energy;
+  if (at_rest && rest_since_ < 0) rest_since_ = t;
+  if (!at_rest) rest_since_ = -1.0;
+  const double rest_for = rest_since_ < 0 ? 0.0 : t - rest_since_;
+  int below, above;
+  count(world, below, above);
+  t_.push_back(t);
+  below_.push_back(below);
+  above_.push_back(above);
+  if (below != last_below_) {
+    last_below_ = below;
+    last_outflow_time_ = t;
+  }
+
+  if (t >= criteria_.max_time) {
+    finish(phase_ == DrainPhase::unclogging ? DrainOutcome::still_clogged : DrainOutcome::time_limit);
+    return;
+  }
+  switch (phase_) {
+    case DrainPhase::settling:
+      if (rest_for >= criteria_.settle_hold || t >= criteria_.max_settle_time) {
+        settled_by_criterion_ = rest_for >= criteria_.settle_hold;
+        world.set_wall_active(scene_.stopper, false);
+        opening_time_ = t;
+        last_outflow_time_ = t;
+        opening_pairs_.clear();
+        for (const Contact& c : world.contacts().items) opening_pairs_.emplace_back(c.i, c.j);
+        phase_ = DrainPhase::draining;
+        rest_since_ = -1.0;
+      }
+      break;
+    case DrainPhase::draining: {
+      const bool no_flow = t - last_outflow_time_ >= criteria_.clog_time;
+      if (above > 0 && (no_flow || rest_for >= criteria_.static_hold)) {
+        clog_time_ = t;
+        below_at_clog_ = below;
+        if (!criteria_.unclog) {
+          finish(DrainOutcome::clogged);
+        } else {
+          k_coh_before_ = world.settings().law.k_coh;
+          world.settings().law.k_coh = 0.0;
+          phase_ = DrainPhase::unclogging;
+          rest_since_ = -1.0;
+        }
+      } else if (above == 0 && rest_for >= criteria_.static_hold) {
+        finish(DrainOutcome::drained);
+      }
+      break;
+    }
+    case DrainPhase::unclogging:
+      if (below - below_at_clog_ >= criteria_.unclog_particles) {
+        // Flow resumed; keep draining until static, then report "unclogged".
+        if (rest_for >= criteria_.static_hold) finish(DrainOutcome::unclogged);
+      } else if (rest_for >= criteria_.static_hold || t - clog_time_ >= 2.0 * criteria_.clog_time) {
+        finish(DrainOutcome::still_clogged);
+      }
+      break;
+    case DrainPhase::done:
+      break;
+  }
+}
+
+std::string DrainingProtocol::state_json() const {
+  nlohmann::json j;
+  j["phase"] = static_cast<int>(phase_);
+  j["outcome"] = static_cast<int>(outcome_);
+  j["next_check"] = next_check_;
+  j["rest_since"] = rest_since_;
+  j["last_outflow_time"] = last_outflow_time_;
+  j["last_below"] = last_below_;
+  j["opening_time"] = opening_time_;
+  j["settled_by_criterion"] = settled_by_criterion_;
+  j["clog_time"] = clog_time_;
+  j["below_at_clog"] = below_at_clog_;
+  j["k_coh_before"] = k_coh_before_;
+  j["opening_pairs"] = opening_pairs_;
+  j["t"] = t_;
+  j["below"] = below_;
+  j["above"] = above_;
+  return j.dump();
+}
+
+void DrainingProtocol::restore_state(const std::string& text) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  phase_ = static_cast<DrainPhase>(j.at("phase").get<int>());
+  outcome_ = static_cast<DrainOutcome>(j.at("outcome").get<int>());
+  next_check_ = j.at("next_check").get<double>();
+  rest_since_ = j.at("rest_since").get<double>();
+  last_outflow_time_ = j.at("last_outflow_time").get<double>();
+  last_below_ = j.at("last_below").get<int>();
+  opening_time_ = j.at("opening_time").get<double>();
+  settled_by_criterion_ = j.at("settled_by_criterion").get<bool>();
+  clog_time_ = j.at("clog_time").get<double>();
+  below_at_clog_ = j.at("below_at_clog").get<int>();
+  k_coh_before_ = j.at("k_coh_before").get<double>();
+  opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();
+  t_ = j.at("t").get<std::vector<double>>();
+  below_ = j.at("below").get<std::vector<double>>();
+  above_ = j.at("above").get<std::vector<double>>();
+}
+
+}  // namespace polygran

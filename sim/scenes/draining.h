@@ -1,0 +1,88 @@
+// The protocol of the draining-crater experiment (paper Sections 3 and 5):
+// settle with the stopper closed, remove the stopper, drain until the system
+// is static, clogged, or a time limit is reached; optionally the paper's
+// unclogging test (Fig. 8): from a clogged state, set k_coh = 0 and go on.
+//
+// The protocol looks at the World every `check_interval` of simulated time
+// (an O(N) pass), never inside the step.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/world.h"
+#include "scenes/crater.h"
+
+namespace polygran {
+
+struct DrainingCriteria {
+  double check_interval = 1e-3;     // s of simulated time between looks
+  // Mean kinetic energy per particle (J) below which the system counts as
+  // at rest (1e-9 J: a 1 mm 15-gon moving at about 0.7 mm/s).
+  double rest_kinetic_energy = 1e-9;
+  double settle_hold = 0.02;        // s at rest before the stopper is removed
+  double max_settle_time = 1.0;     // s; the stopper is removed then in any case
+  double static_hold = 0.05;        // s at rest after opening: the run is static
+  double clog_time = 0.1;           // s without outflow, material over the outlet: clogged
+  bool unclog = false;              // on a clog, set k_coh = 0 and go on (Fig. 8)
+  int unclog_particles = 3;         // outflow after k_coh = 0 that counts as flow resumed
+  double max_time = 5.0;            // s, limit of the whole run
+};
+
+enum class DrainPhase { settling, draining, unclogging, done };
+enum class DrainOutcome { running, drained, clogged, unclogged, still_clogged, time_limit };
+
+const char* to_string(DrainPhase p);
+const char* to_string(DrainOutcome o);
+
+class DrainingProtocol {
+ public:
+  DrainingProtocol(const CraterScene& scene, const DrainingCriteria& criteria);
+
+  // Called after every step; acts every check_interval.
+  void after_step(World& world);
+  bool done() const { return phase_ == DrainPhase::done; }
+
+  DrainPhase phase() const { return phase_; }
+  DrainOutcome outcome() const { return outcome_; }
+  double opening_time() const { return opening_time_; }
+  bool settled_by_criterion() const { return settled_by_criterion_; }
+  double clog_detected_time() const { return clog_time_; }
+  double k_coh_before_unclogging() const { return k_coh_before_; }
+  // Particle pairs (i < j) in contact when the stopper was removed.
+  const std::vector<std::pair<int, int>>& opening_pairs() const { return opening_pairs_; }
+  // Outflow series: time, particles below the box floor, particles over the outlet.
+  const std::vector<double>& series_time() const { return t_; }
+  const std::vector<double>& series_below() const { return below_; }
+  const std::vector<double>& series_above() const { return above_; }
+  // Counts of the last look.
+  int below() const { return below_.empty() ? 0 : static_cast<int>(below_.back()); }
+  int above_outlet() const { return above_.empty() ? 0 : static_cast<int>(above_.back()); }
+
+  // The protocol's state as JSON, for checkpoints, and back.
+  std::string state_json() const;
+  void restore_state(const std::string& json);
+
+ private:
+  void count(const World& world, int& below, int& above) const;
+  void finish(DrainOutcome outcome);
+
+  CraterScene scene_;
+  DrainingCriteria criteria_;
+  DrainPhase phase_ = DrainPhase::settling;
+  DrainOutcome outcome_ = DrainOutcome::running;
+  double next_check_ = 0.0;
+  double rest_since_ = -1.0;      // start of the current stretch at rest, or -1
+  double last_outflow_time_ = 0.0;
+  int last_below_ = 0;
+  double opening_time_ = -1.0;
+  bool settled_by_criterion_ = false;
+  double clog_time_ = -1.0;
+  int below_at_clog_ = 0;
+  double k_coh_before_ = 0.0;
+  std::vector<std::pair<int, int>> opening_pairs_;
+  std::vector<double> t_, below_, above_;
+};
+
+}  // namespace polygran

@@ -1,0 +1,134 @@
+// Configurations: every class of bad input gets a message naming the place,
+// the key, what was found and what was expected; the reference in docs/ is
+// the registry; the resolved configuration reads back to itself.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "run/config.h"
+#include "run/runner.h"
+
+namespace polygran {
+namespace {
+
+std::string error_of(const std::string& toml, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_config(toml, "test.toml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_all(const std::string& message, const std::vector<std::string>& parts) {
+  ASSERT_FALSE(message.empty()) << "expected an error";
+  for (const std::string& p : parts) EXPECT_NE(message.find(p), std::string::npos) << message << "\n  lacks: " << p;
+}
+
+TEST(Config, DefaultsAreThePapersValues) {
+  const Config c = parse_config("", "empty");
+  const WorldSettings s = c.world_settings();
+  EXPECT_DOUBLE_EQ(s.law.youngs_modulus, 1e7);
+  EXPECT_DOUBLE_EQ(s.dt, 2e-6);
+  EXPECT_DOUBLE_EQ(s.law.mu, 0.6);
+  EXPECT_DOUBLE_EQ(s.gravity.y(), -9.81);
+  EXPECT_DOUBLE_EQ(c.particle_spec().density, 5000.0);
+  EXPECT_DOUBLE_EQ(2.0 * c.particle_spec().radius, 1e-3);
+}
+
+TEST(Config, SyntaxErrorNamesFileAndLine) {
+  expect_all(error_of("[law]\nk_coh = = 3\n"), {"test.toml:2", "syntax"});
+}
+
+TEST(Config, UnknownKeyNamesLineAndNearestKey) {
+  expect_all(error_of("[law]\nmu = 0.5\nk_cho = 1e5\n"), {"test.toml:3", "law.k_cho", "law.k_coh"});
+  expect_all(error_of("[crater]\noutlet = 3\n"), {"crater.outlet", "crater.outlet_width"});
+  expect_all(error_of("[lw]\nk_coh = 1\n"), {"lw.k_coh", "law.k_coh"});
+}
+
+TEST(Config, WrongTypeNamesKeyFoundAndExpected) {
+  expect_all(error_of("[law]\nk_coh = \"strong\"\n"), {"test.toml:2", "law.k_coh", "a string", "a number"});
+  expect_all(error_of("[particles]\ncorners = 15.5\n"), {"particles.corners", "an integer"});
+  expect_all(error_of("[protocol]\nunclog = 1\n"), {"protocol.unclog", "boolean"});
+}
+
+TEST(Config, OutOfRangeNamesKeyValueAndRange) {
+  expect_all(error_of("[law]\nmu = -0.1\n"), {"law.mu", "-0.1", "[0, 100]"});
+  expect_all(error_of("[integration]\ndt = 0\n"), {"integration.dt", "(0, 0.01]"});
+  expect_all(error_of("[particles]\ncorners = 2\n"), {"particles.corners", "[3, 128]"});
+  expect_all(error_of("[run]\nscene = \"hopper2\"\n"), {"run.scene", "one of", "\"crater\""});
+}
+
+TEST(Config, ImpossibleGeometryIsRefused) {
+  expect_all(error_of("[crater]\nbox_width = 20\noutlet_width = 25\n"),
+             {"crater.outlet_width", "leaves no floor", "crater.box_width"});
+  expect_all(error_of("[crater]\nfill_height = 0.5\n"), {"crater.fill_height", "no row"});
+  expect_all(error_of("[run]\nscene = \"pile\"\n[pile]\nwidth = 1\n"), {"pile.width", "no particle"});
+}
+
+TEST(Config, OverridesAreValidatedLikeTheFile) {
+  const Config c = parse_config("", "x", {"law.k_coh=2e5", "run.scene=pile", "crater.box_width=50"});
+  EXPECT_DOUBLE_EQ(c.real("law.k_coh"), 2e5);
+  EXPECT_EQ(c.text("run.scene"), "pile");
+  expect_all(error_of("", {"law.kcoh=1"}), {"--set law.kcoh=1", "law.k_coh"});
+  expect_all(error_of("", {"law.k_coh=abc"}), {"--set law.k_coh=abc", "not valid TOML"});
+  expect_all(error_of("", {"law.mu=-1"}), {"law.mu", "out of range"});
+}
+
+TEST(Config, ResolvedTomlReadsBackToTheSameValues) {
+  const Config c = parse_config(
+      "[law]\nk_coh = 123456.789\n[run]\nscene = \"free\"\n[[free.particle]]\ncorners = 5\n"
+      "radius = 1e-3\ncentre = [0.0, 0.01]\n[[free.wall]]\npoints = [[-1.0, -1.0], [1.0, -1.0], [1.0, 0.0], [-1.0, 0.0]]\nname = \"floor\"\n",
+      "a.toml");
+  const Config back = parse_config(to_toml(c), "resolved.toml");
+  EXPECT_EQ(back.values, c.values);
+  ASSERT_EQ(back.free_particles.size(), 1u);
+  ASSERT_EQ(back.free_walls.size(), 1u);
+  EXPECT_EQ(back.free_walls[0].name, "floor");
+  for (std::size_t k = 0; k < c.free_particles[0].corners.size(); ++k)
+    EXPECT_EQ(back.free_particles[0].corners[k], c.free_particles[0].corners[k]);
+}
+
+TEST(Config, FreeBodiesWithUnknownKeysAreRefused) {
+  expect_all(error_of("[run]\nscene = \"free\"\n[[free.particle]]\ncorner = 5\n"),
+             {"test.toml:4", "free.particle.corner", "corners"});
+  expect_all(error_of("[run]\nscene = \"free\"\n"), {"free.particle"});
+}
+
+TEST(Config, ReferenceInDocsListsEveryKeyWithItsDefault) {
+  std::ifstream in(std::string(POLYGRAN_SOURCE_DIR) + "/docs/configuration.md");
+  ASSERT_TRUE(in) << "docs/configuration.md is missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), config_reference_markdown())
+      << "docs/configuration.md is stale: regenerate it with `polygran keys --markdown`";
+  for (const KeySpec& k : config_keys()) EXPECT_NE(text.str().find("`" + k.key + "`"), std::string::npos) << k.key;
+}
+
+TEST(Config, EveryShippedConfigurationParses) {
+  const std::filesystem::path data = std::filesystem::path(POLYGRAN_SOURCE_DIR) / "data";
+  int count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(data)) {
+    if (entry.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(load_config(entry.path().string())) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 4);
+}
+
+TEST(Run, RejectedConfigurationWritesNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / "polygran_rejected_run";
+  std::filesystem::remove_all(dir);
+  // Two polygons placed one inside the other: caught before any file is written.
+  const Config c = parse_config(
+      "[run]\nscene = \"free\"\n[[free.particle]]\ncorners = 6\nradius = 1e-3\ncentre = [0.0, 0.0]\n"
+      "[[free.particle]]\ncorners = 6\nradius = 0.2e-3\ncentre = [0.0, 0.0]\n",
+      "inside.toml");
+  EXPECT_THROW(Run::start(c, dir), SimulationError);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+}  // namespace
+}  // namespace polygran

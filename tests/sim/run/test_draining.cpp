@@ -1,0 +1,63 @@
+// The draining protocol on a tiny crater: the stopper is removed once the
+// filling is at rest, outflow is counted, and the protocol's state survives a
+// JSON round trip exactly.
+#include <gtest/gtest.h>
+
+#include "core/state_hash.h"
+#include "run/config.h"
+#include "run/runner.h"
+#include "scenes/draining.h"
+
+namespace polygran {
+namespace {
+
+Config tiny_crater(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"crater.box_width=10", "crater.fill_height=5", "crater.outlet_width=4",
+                                   "crater.collect_depth=6", "protocol.settle_hold=0.005",
+                                   "protocol.static_hold=0.02", "run.max_time=0.6"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return parse_config("", "tiny", sets);
+}
+
+TEST(Draining, StopperOpensAtRestAndParticlesFlowOut) {
+  const Config c = tiny_crater();
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  ASSERT_TRUE(scene.has_value());
+  DrainingProtocol protocol(*scene, c.draining());
+  const int n = w.particles().size();
+  ASSERT_GT(n, 20);
+  while (!protocol.done() && protocol.phase() == DrainPhase::settling) {
+    w.step();
+    protocol.after_step(w);
+  }
+  ASSERT_EQ(protocol.phase(), DrainPhase::draining);
+  EXPECT_TRUE(protocol.settled_by_criterion());
+  EXPECT_FALSE(w.walls()[scene->stopper].active);
+  EXPECT_GT(protocol.opening_pairs().size(), static_cast<std::size_t>(n));  // a packed filling
+  EXPECT_EQ(protocol.below(), 0);
+  for (int k = 0; k < 50000 && !protocol.done(); ++k) {
+    w.step();
+    protocol.after_step(w);
+  }
+  EXPECT_GT(protocol.below(), 0) << "nothing left the box in 0.1 s after opening";
+}
+
+TEST(Draining, StateRoundTripsExactly) {
+  const Config c = tiny_crater();
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  DrainingProtocol a(*scene, c.draining());
+  for (int k = 0; k < 20000; ++k) {
+    w.step();
+    a.after_step(w);
+  }
+  DrainingProtocol b(*scene, c.draining());
+  b.restore_state(a.state_json());
+  EXPECT_EQ(a.state_json(), b.state_json());
+  EXPECT_EQ(b.series_time(), a.series_time());
+  EXPECT_EQ(b.phase(), a.phase());
+}
+
+}  // namespace
+}  // namespace polygran
