@@ -1,0 +1,105 @@
+// The measurements of the draining crater in one call, and their files
+// (issue 4, "Measurements"; paper Figs. 1, 3, 6, 7, 9, 10, 11).
+//
+//   CraterMeasurements m = measure_crater(grains, contacts, geometry);
+//   PersistenceResult p = persistence(start_pairs, end_pairs, grains, m.labels, m.diameter);
+//   OutflowMeasurements o = measure_outflow(series);
+//   write_crater_outputs(run_dir, m, &p, &o, &series);
+//
+// For a live World:
+//   measure_crater(grains_view(world.particles()),
+//                  contact_samples(world.contacts(), world.wall_contacts()), geometry);
+//
+// Profiles: A over [x_left, x_outlet_left] and B over [x_outlet_right,
+// x_right] from the material in the box (in_box_mask: including the grains
+// above the outlet whose outlines reach over the outlet edges), heights above
+// y_floor; C over [collect_left, collect_right] from the grains labelled C,
+// heights above y_collect; the outline over the outlet is kept for the CSV.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analysis/contacts.h"
+#include "analysis/histogram.h"
+#include "analysis/inputs.h"
+#include "analysis/outflow.h"
+#include "analysis/output.h"
+#include "analysis/persistence.h"
+#include "analysis/profile.h"
+#include "analysis/raggedness.h"
+
+namespace polygran::analysis {
+
+struct CraterAnalysisOptions {
+  double diameter = 0.0;          // d (m); <= 0: mean_diameter(grains)
+  double bin_width_d = 0.5;       // requested outline bin width, in d (< 1: narrower than a grain)
+  double floor_threshold_d = 0.0; // height (in d) up to which a bin is bare floor
+  double fit_margin = 0.1;        // see SlopeOptions
+  double max_speed = 0.0;         // m/s; > 0 (with velocities): faster grains are in no region
+  bool hann_window = false;       // raggedness spectrum window
+  int histogram_bins = 40;        // contact length / overlap area histograms
+  bool wall_contacts_in_length_statistics = false;
+  bool wall_contacts_in_coordination = true;
+};
+
+struct CraterMeasurements {
+  CraterGeometry geometry;
+  double diameter = 0.0;        // d (m)
+  int particle_count = 0;
+  std::vector<int> labels;      // region of each particle (Region)
+  HeightProfile profile_A, profile_outlet, profile_B, profile_C;
+  SlopeMeasurement slope_A, slope_B;
+  HeapMeasurement heap_C;
+  PowerSpectrum spectrum_A, spectrum_B, spectrum_AB;  // spectrum_AB: averaged (Fig. 10)
+  ContactStatistics contacts;       // over the particles of A + B + C
+  CoordinationStatistics coordination;
+};
+
+CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> contacts,
+                                  const CraterGeometry& geometry,
+                                  const CraterAnalysisOptions& options = CraterAnalysisOptions());
+
+// The outflow series and what is derived from it.
+struct OutflowSeries {
+  std::vector<double> t;        // s
+  std::vector<double> below;    // count_below_floor
+  std::vector<double> above;    // count_above_outlet (may be empty)
+};
+
+struct OutflowMeasurements {
+  RateFit rate;
+  FlowStop stop;
+};
+
+OutflowMeasurements measure_outflow(const OutflowSeries& series,
+                                    const ClogCriteria& criteria = ClogCriteria(),
+                                    double lo_fraction = 0.2, double hi_fraction = 0.8);
+
+// Every scalar as a named metric with its unit (the content of metrics.json).
+// The persistence and outflow metrics are added when given.
+MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* persistence = nullptr,
+                          const OutflowMeasurements* outflow = nullptr);
+
+// CSV tables.
+// profile.csv: region (1 A, 2 B, 3 C, 0 over the outlet), bin, x_lo[m],
+//   x_hi[m], x_centre[m], top[m] (nan: empty bin), height[d].
+std::vector<CsvColumn> profile_table(const CraterMeasurements& m);
+// spectrum.csv: mode, wavenumber[1/l], power_A[d^2], power_B[d^2],
+//   power_AB[d^2] (nan where a spectrum has no such mode).
+std::vector<CsvColumn> spectrum_table(const CraterMeasurements& m);
+// A histogram: bin_lo[unit], bin_hi[unit], count, density[1/unit].
+std::vector<CsvColumn> histogram_table(const Histogram& h, const std::string& unit);
+// contacts_per_particle.csv: z, count_A, count_B, count_C, count_ABC, fraction_ABC.
+std::vector<CsvColumn> coordination_table(const CoordinationStatistics& c);
+
+// Writes into `dir` (which must exist): metrics.json, profile.csv,
+// spectrum.csv, contact_length_histogram.csv, overlap_area_histogram.csv,
+// contacts_per_particle.csv, and outflow.csv (t[s], below, above) if series
+// is given.
+void write_crater_outputs(const std::string& dir, const CraterMeasurements& m,
+                          const PersistenceResult* persistence = nullptr,
+                          const OutflowMeasurements* outflow = nullptr,
+                          const OutflowSeries* series = nullptr);
+
+}  // namespace polygran::analysis

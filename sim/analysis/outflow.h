@@ -1,0 +1,76 @@
+// Outflow through the outlet and clogging (paper Sec. 5, Fig. 8), on plain
+// time series.
+//
+// Inputs are samples t_k (s, increasing) of
+//   n_below(t): particles whose centre of mass is below the crater floor
+//               (y < y_floor: they have left the box), see count_below_floor;
+//   n_above(t): particles above the outlet (centre with x_outlet_left <= x <
+//               x_outlet_right and y_floor <= y < y_floor + height), see
+//               count_above_outlet: the material an arch would hold up.
+//
+// Flow rate: the least-squares line n_below = a + Q t over the steady part of
+// the discharge; Q in particles/s. The steady part is by default found from
+// the drained count: with n_0 = n_below(t_0) and n_max = max n_below, it runs
+// from the first sample with n_below >= n_0 + lo (n_max - n_0) to the first
+// sample with n_below >= n_0 + hi (n_max - n_0), lo = 0.2, hi = 0.8, which
+// leaves out the start-up after the stopper is removed and the tail while the
+// crater's slopes form. fit_rate takes an explicit window instead.
+//
+// Flow stop and clog: the flow has stopped at t_k when n_below stays within
+// [n_below(t_k) - tolerance, n_below(t_k) + tolerance] for at least hold_time
+// from t_k on (the samples t_k .. t_j, t_j - t_k >= hold_time). t_k is
+// searched from the first sample at which n_below has left the band about
+// n_below(t_0) (so that the delay before the first grain crosses y_floor
+// after the stopper is removed is no stop); if it never does, from t_0 (an
+// outlet that never flows). The first such t_k is the stop time; it is a clog if throughout that window
+// n_above >= min_above (material remains above the outlet: paper Fig. 8
+// left), else the crater has drained. `resumed` reports that n_below later
+// leaves the band again (an arch that broke).
+#pragma once
+
+#include "analysis/inputs.h"
+#include "analysis/profile.h"
+
+namespace polygran::analysis {
+
+// Centres of mass with y < y_floor.
+int count_below_floor(const GrainsView& grains, const CraterGeometry& geometry);
+// Centres with x_outlet_left <= x < x_outlet_right and y_floor <= y < y_floor + height.
+int count_above_outlet(const GrainsView& grains, const CraterGeometry& geometry, double height);
+
+struct RateFit {
+  bool valid = false;     // at least 2 samples of distinct times in the window
+  double rate = kNaN;     // Q, particles/s
+  double intercept = kNaN;
+  double r_squared = kNaN;
+  double t_begin = kNaN;  // s, the window fitted
+  double t_end = kNaN;
+  int samples = 0;
+};
+
+// The fit over the samples with t_begin <= t <= t_end.
+RateFit fit_rate(Span<double> t, Span<double> n, double t_begin, double t_end);
+// The fit over the steady part (see above).
+RateFit steady_outflow_rate(Span<double> t, Span<double> n, double lo_fraction = 0.2,
+                            double hi_fraction = 0.8);
+
+struct ClogCriteria {
+  double hold_time = 0.1;   // s without flow
+  double tolerance = 0.0;   // particles: changes up to this do not count as flow
+  double min_above = 1.0;   // particles above the outlet for a clog
+};
+
+struct FlowStop {
+  bool stopped = false;
+  bool clogged = false;
+  bool resumed = false;
+  double t_stop = kNaN;       // s, start of the first window without flow
+  double count_at_stop = kNaN;  // n_below(t_stop)
+  double above_at_stop = kNaN;  // min n_above over the window
+};
+
+// n_above may be empty: then no stop is a clog.
+FlowStop detect_flow_stop(Span<double> t, Span<double> n_below, Span<double> n_above,
+                          const ClogCriteria& criteria = ClogCriteria());
+
+}  // namespace polygran::analysis

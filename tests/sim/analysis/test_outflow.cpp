@@ -1,0 +1,157 @@
+// Outflow rate and clog detection on plain time series (Sec. 5, Fig. 8).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "analysis/outflow.h"
+#include "analysis_test_support.h"
+
+namespace polygran::analysis {
+namespace {
+
+using test::PolygonSoup;
+
+struct Series {
+  std::vector<double> t, below, above;
+};
+
+// Samples every dt from 0 to t_max: no outflow until t_open, then `rate`
+// particles/s (whole particles: floor) until t_stop, then a plateau.
+// `above` is the count above the outlet: above_flow while flowing, above_stop after.
+Series discharge(double rate, double t_open, double t_stop, double t_max, double above_flow,
+                 double above_stop, double dt = 0.005) {
+  Series s;
+  const int n = static_cast<int>(std::round(t_max / dt));
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * dt;
+    const double tt = std::clamp(t, t_open, t_stop);
+    s.t.push_back(t);
+    s.below.push_back(std::floor(rate * (tt - t_open) + 1e-9));
+    s.above.push_back(t < t_stop ? above_flow : above_stop);
+  }
+  return s;
+}
+
+class OutflowRateTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(OutflowRateTest, SteadyPartOfALinearDischargeGivesItsRate) {
+  const double rate = GetParam();
+  // Exact linear counts (not rounded): the fit must be exact.
+  Series s;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * 0.005;
+    s.t.push_back(t);
+    s.below.push_back(rate * (std::clamp(t, 0.2, 1.2) - 0.2));
+  }
+  const RateFit f = steady_outflow_rate(s.t, s.below);
+  ASSERT_TRUE(f.valid);
+  EXPECT_NEAR(f.rate, rate, 1e-9 * rate);
+  EXPECT_NEAR(f.r_squared, 1.0, 1e-12);
+  // The window: from 20 % to 80 % of the drained count, inside the ramp.
+  EXPECT_NEAR(f.t_begin, 0.2 + 0.2 * 1.0, 0.005 + 1e-9);
+  EXPECT_NEAR(f.t_end, 0.2 + 0.8 * 1.0, 0.005 + 1e-9);
+  // Whole-particle counts: the rate to within one particle over the window.
+  const Series q = discharge(rate, 0.2, 1.2, 2.0, 10, 10);
+  const RateFit g = steady_outflow_rate(q.t, q.below);
+  EXPECT_NEAR(g.rate, rate, 1.0 / (g.t_end - g.t_begin));
+}
+
+INSTANTIATE_TEST_SUITE_P(Crater, OutflowRateTest, ::testing::Values(50.0, 150.0, 400.0));
+
+TEST(OutflowRate, ExplicitWindowAndNoOutflow) {
+  const Series s = discharge(100.0, 0.0, 1.0, 1.5, 5, 5);
+  const RateFit f = fit_rate(s.t, s.below, 0.0975, 0.9025);  // samples 0.1 .. 0.9
+  EXPECT_NEAR(f.rate, 100.0, 1.0 / 0.8);
+  EXPECT_EQ(f.samples, 161);
+  const std::vector<double> t = {0, 1, 2}, flat = {3, 3, 3};
+  EXPECT_FALSE(steady_outflow_rate(t, flat).valid);
+  EXPECT_THROW(fit_rate(t, std::vector<double>{1, 2}, 0, 1), std::invalid_argument);
+}
+
+TEST(FlowStop, PlateauWithMaterialAboveTheOutletIsAClog) {
+  const Series s = discharge(150.0, 0.1, 0.8, 2.0, 30, 25);
+  ClogCriteria c;
+  c.hold_time = 0.2;
+  const FlowStop f = detect_flow_stop(s.t, s.below, s.above, c);
+  EXPECT_TRUE(f.stopped);
+  EXPECT_TRUE(f.clogged);
+  EXPECT_FALSE(f.resumed);
+  // The count reaches its final value floor(150 * 0.7) = 105 at t = 0.8,
+  // within one sample (and one particle's worth of time, 1/150 s) before it.
+  EXPECT_NEAR(f.t_stop, 0.8, 1.0 / 150 + 0.005);
+  EXPECT_LE(f.t_stop, 0.8 + 1e-9);
+  EXPECT_EQ(f.count_at_stop, 105);
+  EXPECT_EQ(f.above_at_stop, 25);
+}
+
+TEST(FlowStop, PlateauWithNothingAboveTheOutletIsADrainedCrater) {
+  const Series s = discharge(150.0, 0.1, 0.8, 2.0, 30, 0);
+  const FlowStop f = detect_flow_stop(s.t, s.below, s.above);
+  EXPECT_TRUE(f.stopped);
+  EXPECT_FALSE(f.clogged);
+  const FlowStop g = detect_flow_stop(s.t, s.below, {});
+  EXPECT_TRUE(g.stopped);
+  EXPECT_FALSE(g.clogged);
+}
+
+TEST(FlowStop, StallShorterThanTheHoldTimeIsNoStop) {
+  // Flow, a 0.05 s stall, flow again until the end.
+  Series s;
+  double n = 0;
+  for (int k = 0; k <= 200; ++k) {
+    s.t.push_back(k * 0.005);
+    if (k < 61 || k > 69) n += 1;  // no grain leaves in samples 61 .. 69 (0.305 .. 0.345 s)
+    s.below.push_back(n);
+    s.above.push_back(20);
+  }
+  ClogCriteria c;
+  c.hold_time = 0.1;
+  EXPECT_FALSE(detect_flow_stop(s.t, s.below, s.above, c).stopped);
+  c.hold_time = 0.04;  // the same stall is a clog that breaks up again
+  const FlowStop f = detect_flow_stop(s.t, s.below, s.above, c);
+  EXPECT_TRUE(f.stopped);
+  EXPECT_TRUE(f.clogged);
+  EXPECT_TRUE(f.resumed);
+  EXPECT_NEAR(f.t_stop, 0.3, 1e-9);
+}
+
+TEST(FlowStop, ToleranceIgnoresSingleParticleJitter) {
+  // A plateau at 50 with +-1 jitter (a grain bouncing across y_floor).
+  Series s;
+  for (int k = 0; k <= 100; ++k) {
+    s.t.push_back(k * 0.01);
+    s.below.push_back(k < 20 ? 2.5 * k : 50 + (k % 2));
+    s.above.push_back(8);
+  }
+  ClogCriteria c;
+  c.hold_time = 0.5;
+  EXPECT_FALSE(detect_flow_stop(s.t, s.below, s.above, c).stopped);
+  c.tolerance = 1.0;
+  const FlowStop f = detect_flow_stop(s.t, s.below, s.above, c);
+  EXPECT_TRUE(f.stopped);
+  EXPECT_TRUE(f.clogged);
+  EXPECT_NEAR(f.t_stop, 0.2, 1e-9);
+}
+
+TEST(OutflowCounts, BelowFloorAndAboveOutlet) {
+  CraterGeometry g;
+  g.x_left = 0.0;
+  g.x_right = 0.2;
+  g.y_floor = 0.1;
+  g.x_outlet_left = 0.09;
+  g.x_outlet_right = 0.11;
+  g.y_collect = 0.0;
+  PolygonSoup s;
+  for (const Vec2& c : {Vec2(0.1, 0.05), Vec2(0.02, 0.01), Vec2(0.1, 0.105), Vec2(0.1, 0.13),
+                        Vec2(0.05, 0.105), Vec2(0.11, 0.105)}) {
+    s.add(test::square(c, 0.001));
+    s.position.back() = c;  // exactly, for the outlet edge at 0.11
+  }
+  EXPECT_EQ(count_below_floor(s.view(), g), 2);
+  EXPECT_EQ(count_above_outlet(s.view(), g, 0.02), 1);  // (0.1, 0.105); 0.11 is the open end
+  EXPECT_EQ(count_above_outlet(s.view(), g, 0.05), 2);
+}
+
+}  // namespace
+}  // namespace polygran::analysis
