@@ -22,6 +22,7 @@ using testing::box;
 World small_pile(int rows, int threads, double k_coh = 0.0, std::uint64_t seed = 7) {
   WorldSettings s;
   s.threads = threads;
+  s.min_particles_per_thread = 1;  // really use every thread, even for a small pile
   s.law.k_coh = k_coh;
   World w(s);
   const double width = 12e-3;
