@@ -8,11 +8,13 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "io/checkpoint.h"
 #include "run/analyze.h"
 #include "run/config.h"
 #include "run/runner.h"
+#include "run/sweep.h"
 
 namespace fs = std::filesystem;
 using namespace polygran;
@@ -91,6 +93,16 @@ int main(int argc, char** argv) {
   CLI::App* resume = app.add_subcommand("resume", "Continue an interrupted run from its checkpoint");
   resume->add_option("dir", resume_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
 
+  std::string sweep_config, sweep_out, vary;
+  std::vector<std::string> sweep_sets;
+  int parallel_runs = 0;
+  CLI::App* sweep = app.add_subcommand("sweep", "One run per value of a key, and one table of all metrics");
+  sweep->add_option("config", sweep_config, "Configuration file (TOML)")->required()->check(CLI::ExistingFile);
+  sweep->add_option("--vary", vary, "key=v1,v2,... e.g. law.k_coh=0,1e5,2e5")->required();
+  sweep->add_option("--out", sweep_out, "Sweep folder (default: runs/<config name>-sweep)");
+  sweep->add_option("--set", sweep_sets, "Override a key for every run (repeatable)");
+  sweep->add_option("--parallel", parallel_runs, "Runs side by side (default: the number of cores)");
+
   std::string analyze_dir;
   CLI::App* analyze = app.add_subcommand("analyze", "Measure a run's final state again (metrics.json, CSV files)");
   analyze->add_option("dir", analyze_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
@@ -116,6 +128,21 @@ int main(int argc, char** argv) {
       Run r = Run::start(config, out_dir);
       std::cout << "run folder: " << out_dir << " (" << r.world().particles().size() << " particles)\n";
       return finish(r, r.advance(progress_printer()));
+    }
+    if (*sweep) {
+      const SweepSpec spec = parse_vary(vary);
+      if (sweep_out.empty()) sweep_out = (fs::path("runs") / (fs::path(sweep_config).stem().string() + "-sweep")).string();
+      if (parallel_runs <= 0) parallel_runs = static_cast<int>(std::thread::hardware_concurrency());
+      std::cout << "sweep of " << spec.key << " over " << spec.values.size() << " values into " << sweep_out
+                << " (" << parallel_runs << " side by side)\n";
+      const SweepResult r = run_sweep(sweep_config, sweep_sets, spec, sweep_out, parallel_runs,
+                                      [](const std::string& line) { std::cout << "  " << line << std::endl; });
+      std::cout << "table: " << r.table.string() << "\n";
+      if (r.interrupted) {
+        std::cout << "interrupted; run the same command again to continue the sweep\n";
+        return 130;
+      }
+      return 0;
     }
     if (*analyze) {
       const Run r = Run::resume(analyze_dir);

@@ -13,6 +13,7 @@ add_library(polygran_sim STATIC
   run/experiment.cpp
   run/runner.cpp
   run/analyze.cpp
+  run/sweep.cpp
 )
 target_include_directories(polygran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(polygran_sim PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

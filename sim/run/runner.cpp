@@ -161,9 +161,8 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
     w.step();
     experiment_->after_step(w);
     if (w.time() >= next_frame_time_ - 0.5 * dt) write_frame();
-    if (interrupt_requested()) {
+    if (interrupt_requested()) {  // the flag stays set: a sweep's other runs stop too
       write_checkpoint();
-      clear_interrupt();
       return Stop::interrupted;
     }
     if ((w.step_count() & 63) != 0) continue;

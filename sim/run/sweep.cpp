@@ -1,0 +1,135 @@
+#include "run/sweep.h"
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "io/atomic_file.h"
+#include "io/interrupt.h"
+#include "run/analyze.h"
+#include "run/runner.h"
+
+namespace polygran {
+
+namespace fs = std::filesystem;
+
+SweepSpec parse_vary(const std::string& argument) {
+  const auto eq = argument.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == argument.size())
+    throw ConfigError("--vary " + argument + ": expected key=v1,v2,... e.g. law.k_coh=0,1e5,2e5");
+  SweepSpec s;
+  s.key = argument.substr(0, eq);
+  std::stringstream values(argument.substr(eq + 1));
+  std::string v;
+  while (std::getline(values, v, ','))
+    if (!v.empty()) s.values.push_back(v);
+  if (s.values.empty()) throw ConfigError("--vary " + argument + ": no values");
+  return s;
+}
+
+std::string sweep_run_name(const std::string& key, const std::string& value) {
+  std::string name = key + "=" + value;
+  for (char& c : name)
+    if (c == '/' || c == '"' || c == ' ') c = '_';
+  return name;
+}
+
+void write_sweep_table(const fs::path& table, const std::string& key, const std::vector<SweepRun>& runs) {
+  std::vector<std::string> names;
+  std::vector<nlohmann::json> docs;
+  for (const SweepRun& r : runs) {
+    std::ifstream in(r.dir / "metrics.json");
+    nlohmann::json j = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json::object();
+    if (j.is_discarded()) j = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (std::find(names.begin(), names.end(), it.key()) == names.end()) names.push_back(it.key());
+    docs.push_back(std::move(j));
+  }
+  std::ostringstream os;
+  os.precision(17);
+  os << "key,run";
+  for (const std::string& n : names) {
+    std::string unit;
+    for (const auto& j : docs)
+      if (j.contains(n) && j[n].contains("unit")) unit = j[n]["unit"].get<std::string>();
+    os << "," << n << (unit.empty() ? "" : "[" + unit + "]");
+  }
+  os << "\n";
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    os << key << "=" << runs[r].value << "," << runs[r].dir.filename().string();
+    for (const std::string& n : names) {
+      os << ",";
+      const nlohmann::json& j = docs[r];
+      if (!j.contains(n) || !j[n].contains("value") || j[n]["value"].is_null()) { os << "nan"; continue; }
+      const nlohmann::json& v = j[n]["value"];
+      if (v.is_boolean()) os << (v.get<bool>() ? 1 : 0);
+      else if (v.is_number()) os << v.get<double>();
+      else os << "nan";
+    }
+    os << "\n";
+  }
+  write_file_atomically(table, os.str());
+}
+
+SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
+                      const SweepSpec& spec, const fs::path& out, int parallel_runs, const SweepLog& log) {
+  // Every configuration first: a rejected value writes nothing.
+  std::vector<Config> configs;
+  SweepResult result;
+  for (const std::string& v : spec.values) {
+    std::vector<std::string> sets = overrides;
+    sets.push_back(spec.key + "=" + v);
+    configs.push_back(load_config(config_path, sets));
+    if (parallel_runs > 1) configs.back().values["run.threads"] = std::int64_t{1};
+    SweepRun r;
+    r.value = v;
+    r.dir = out / sweep_run_name(spec.key, v);
+    result.runs.push_back(r);
+  }
+  fs::create_directories(out);
+  install_interrupt_handlers();
+  std::atomic<std::size_t> next{0};
+  std::mutex m;
+  std::exception_ptr failure;
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < configs.size(); k = next++) {
+      SweepRun& r = result.runs[k];
+      try {
+        if (fs::exists(r.dir / "metrics.json")) {
+          r.finished = true;
+          r.status = "kept (already finished)";
+        } else {
+          Run run = fs::exists(r.dir / "checkpoint.pgc") ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
+          if (run.advance() == Run::Stop::finished) {
+            analyze_run(run);
+            r.finished = true;
+          }
+          r.status = run.experiment().status();
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!failure) failure = std::current_exception();
+        r.status = "failed";
+      }
+      std::lock_guard<std::mutex> lock(m);
+      if (log) log(r.dir.string() + ": " + r.status);
+      if (interrupt_requested()) return;
+    }
+  };
+  const int workers = std::max(1, std::min<int>(parallel_runs, static_cast<int>(configs.size())));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.interrupted = interrupt_requested();
+  result.table = out / "sweep.csv";
+  write_sweep_table(result.table, spec.key, result.runs);
+  return result;
+}
+
+}  // namespace polygran

@@ -1,0 +1,58 @@
+// A sweep: the same configuration over a list of values of one key, each run
+// in its own folder, and one table (sweep.csv) collecting every run's metrics.
+//
+// Runs go side by side, one thread each, up to `parallel_runs` at once: for
+// the crater's few thousand particles, independent runs scale better than
+// threads inside one run (docs/performance.md). An interrupted sweep is
+// continued by running the same command again: finished runs (with a
+// metrics.json) are kept, interrupted ones resume from their checkpoints.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "run/config.h"
+
+namespace polygran {
+
+struct SweepSpec {
+  std::string key;
+  std::vector<std::string> values;  // TOML values as written on the command line
+};
+
+// Parses "key=v1,v2,..." (validated against the registry when the configs are built).
+SweepSpec parse_vary(const std::string& argument);
+
+struct SweepRun {
+  std::string value;
+  std::filesystem::path dir;
+  bool finished = false;
+  std::string status;
+};
+
+struct SweepResult {
+  std::vector<SweepRun> runs;
+  std::filesystem::path table;  // out/sweep.csv
+  bool interrupted = false;
+};
+
+using SweepLog = std::function<void(const std::string&)>;
+
+// Validates every configuration first (nothing is written if one is
+// rejected), then runs them and writes out/sweep.csv.
+SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
+                      const SweepSpec& spec, const std::filesystem::path& out, int parallel_runs,
+                      const SweepLog& log);
+
+// The folder name of one run of a sweep: key=value with '/' made safe.
+std::string sweep_run_name(const std::string& key, const std::string& value);
+
+// Collects the metrics.json files of `dirs` into one CSV table at `table`:
+// columns `key`, `run`, then every metric name (numbers; booleans as 0/1;
+// null as nan), in the order of the first run that has them.
+void write_sweep_table(const std::filesystem::path& table, const std::string& key,
+                       const std::vector<SweepRun>& runs);
+
+}  // namespace polygran
