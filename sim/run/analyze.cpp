@@ -33,6 +33,26 @@ analysis::MetricList analyze_run(const Run& run) {
   const World& w = run.world();
   const std::string dir = run.run_dir().string();
   analysis::MetricList metrics;
+  if (run.crater() && run.config().text("run.scene") == "hopper") {
+    // A hopper has no heaps beside the outlet: its measurements are the outflow and clogging.
+    const auto& hopper = dynamic_cast<const CraterExperiment&>(run.experiment());
+    const DrainingProtocol& p = hopper.protocol();
+    analysis::OutflowSeries series{p.series_time(), p.series_below(), p.series_above()};
+    analysis::ClogCriteria clog;
+    clog.hold_time = run.config().real("protocol.clog_time");
+    const analysis::OutflowMeasurements outflow = analysis::measure_outflow(series, clog);
+    const analysis::RateFit& rate = outflow.rate;
+    add_run_metrics(metrics, run);
+    metrics.push_back(analysis::metric("outflow_rate", rate.rate, "particles/s"));
+    metrics.push_back(analysis::metric("outlet_width", run.config().real("hopper.outlet_width"), "d"));
+    metrics.push_back(analysis::flag_metric("clog_detected", p.clog_detected_time() >= 0.0));
+    metrics.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.flow_resumed()));
+    metrics.push_back(analysis::metric("discharged", static_cast<double>(p.below()), "count"));
+    metrics.push_back(analysis::metric("left_over_outlet", static_cast<double>(p.above_outlet()), "count"));
+    analysis::write_time_series_csv(dir + "/outflow.csv", series.t, {{"below", series.below}, {"above", series.above}});
+    analysis::write_metrics_json(dir + "/metrics.json", metrics);
+    return metrics;
+  }
   if (run.crater()) {
     const auto& crater = dynamic_cast<const CraterExperiment&>(run.experiment());
     const DrainingProtocol& p = crater.protocol();
@@ -60,7 +80,7 @@ analysis::MetricList analyze_run(const Run& run) {
     metrics.push_back(analysis::flag_metric("drained", p.outcome() == DrainOutcome::drained));
     metrics.push_back(analysis::flag_metric("clog_detected", p.clog_detected_time() >= 0.0));
     metrics.push_back(analysis::metric("clog_detected_at", p.clog_detected_time() >= 0 ? p.clog_detected_time() : analysis::kNaN, "s"));
-    metrics.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.outcome() == DrainOutcome::unclogged));
+    metrics.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.flow_resumed()));
     metrics.push_back(analysis::flag_metric("time_limit_reached", p.outcome() == DrainOutcome::time_limit));
     metrics.push_back(analysis::metric("discharged", static_cast<double>(p.below()), "count"));
     metrics.push_back(analysis::metric("left_over_outlet", static_cast<double>(p.above_outlet()), "count"));

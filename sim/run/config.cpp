@@ -33,9 +33,9 @@ KeySpec choice(std::string key, std::string def, std::vector<std::string> choice
 
 std::vector<KeySpec> make_registry() {
   return {
-      choice("run.scene", "crater", {"crater", "pile", "free"},
-             "The experiment: the draining crater, a pile settling in a box, or a free scene "
-             "of bodies listed in [[free.particle]] and [[free.wall]]."),
+      choice("run.scene", "crater", {"crater", "hopper", "pile", "free"},
+             "The experiment: the draining crater, a hopper, a pile settling in a box, or a free "
+             "scene of bodies listed in [[free.particle]] and [[free.wall]]."),
       integer("run.seed", 1, 0, 9.2e18, "Seed of the scene's random numbers (sizes, orientations, positions)."),
       integer("run.threads", 0, 0, 1024,
               "OpenMP threads; 0 uses OMP_NUM_THREADS or all cores. Results do not depend on it."),
@@ -47,7 +47,9 @@ std::vector<KeySpec> make_registry() {
            "Wall-clock time between two checkpoints (a checkpoint is also written on SIGINT/SIGTERM "
            "and at the end)."),
       real("output.progress_interval", 2.0, 0.05, kInf, "s", "Wall-clock time between two progress reports."),
-      integer("output.compression_level", 1, 1, 9, "zlib level of the .vtp frames (1 fastest, 9 smallest)."),
+      integer("output.compression_level", 0, 0, 9,
+              "zlib compression of the .vtp frames: 0 the run-length strategy (fastest, about 15% "
+              "larger), 1 (fast) to 9 (smallest)."),
       boolean("output.analysis", true, "Analyse the final state (metrics.json and CSV files)."),
       boolean("output.figures", true, "Render the figures of the final state (figures/*.png)."),
 
@@ -102,6 +104,13 @@ std::vector<KeySpec> make_registry() {
               "On a clog, set k_coh = 0 and go on, reporting whether the flow resumes (paper Fig. 8)."),
       integer("protocol.unclog_particles", 3, 1, 1e9,
               "Particles that must leave after k_coh = 0 for the flow to count as resumed."),
+
+      real("hopper.outlet_width", 8.0, 0.0, 1e5, "d", "Width of the hopper's outlet, in particle diameters.", true),
+      real("hopper.wall_angle", 60.0, 0.0, 90.0, "deg", "Inclination of the hopper's walls from the horizontal.", true),
+      real("hopper.fill_height", 30.0, 0.0, 1e5, "d", "Height of the loose filling above the outlet, in particle diameters.", true),
+      real("hopper.collect_depth", 20.0, 0.0, 1e5, "d", "Depth of the collecting floor below the outlet, in particle diameters.", true),
+      integer("hopper.rows_per_layer", 4, 1, 1e6, "Rows of particles per filling layer."),
+      real("hopper.wall_thickness", 2.0, 0.0, 1e3, "d", "Thickness of the walls, in particle diameters.", true),
 
       real("pile.width", 20.0, 0.0, 1e5, "d", "Inner width of the pile's box, in particle diameters.", true),
       integer("pile.rows", 10, 1, 1e6, "Rows of particles dropped into the box."),
@@ -547,6 +556,18 @@ CraterConfig Config::crater() const {
   c.rows_per_layer = static_cast<int>(integer("crater.rows_per_layer"));
   c.wall_thickness = real("crater.wall_thickness");
   return c;
+}
+
+HopperConfig Config::hopper() const {
+  HopperConfig h;
+  h.particles = particle_spec();
+  h.outlet_width = real("hopper.outlet_width");
+  h.wall_angle = real("hopper.wall_angle");
+  h.fill_height = real("hopper.fill_height");
+  h.collect_depth = real("hopper.collect_depth");
+  h.rows_per_layer = static_cast<int>(integer("hopper.rows_per_layer"));
+  h.wall_thickness = real("hopper.wall_thickness");
+  return h;
 }
 
 DrainingCriteria Config::draining() const {

@@ -19,6 +19,7 @@
 #include "core/world.h"
 #include "scenes/crater.h"
 #include "scenes/draining.h"
+#include "scenes/hopper.h"
 #include "scenes/particle_spec.h"
 
 namespace polygran {
@@ -72,6 +73,7 @@ struct Config {
   WorldSettings world_settings() const;
   ParticleSpec particle_spec() const;
   CraterConfig crater() const;
+  HopperConfig hopper() const;
   DrainingCriteria draining() const;
 };
 

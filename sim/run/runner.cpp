@@ -51,6 +51,14 @@ CraterScene crater_from_json(const nlohmann::json& j) {
   return s;
 }
 
+VtkSeriesOptions series_options(const Config& c) {
+  VtkSeriesOptions o;
+  const int level = static_cast<int>(c.integer("output.compression_level"));
+  o.run_length = level == 0;
+  o.compression_level = std::max(1, level);
+  return o;
+}
+
 }  // namespace
 
 std::optional<CraterScene> build_scene(const Config& c, World& world) {
@@ -58,6 +66,7 @@ std::optional<CraterScene> build_scene(const Config& c, World& world) {
   const std::string scene = c.text("run.scene");
   try {
     if (scene == "crater") return build_crater(world, c.crater(), rng);
+    if (scene == "hopper") return build_hopper(world, c.hopper(), rng);
     const ParticleSpec spec = c.particle_spec();
     if (scene == "pile") {
       const double d = 2.0 * spec.radius, width = c.real("pile.width") * d, t = 2.0 * d;
@@ -97,9 +106,7 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
                       "continue it with 'polygran resume " + run_dir.string() + "'");
   fs::create_directories(run_dir);
   write_file_atomically(run_dir / "config.toml", to_toml(config));
-  VtkSeriesOptions options;
-  options.compression_level = static_cast<int>(config.integer("output.compression_level"));
-  r.series_ = std::make_unique<VtkSeries>(VtkSeries::create(run_dir, options));
+  r.series_ = std::make_unique<VtkSeries>(VtkSeries::create(run_dir, series_options(config)));
   r.write_frame();
   return r;
 }
@@ -121,9 +128,7 @@ Run Run::resume(const fs::path& run_dir) {
     throw CheckpointError((run_dir / "checkpoint.pgc").string() +
                           ": the run state is not what this version writes (" + e.what() + ")");
   }
-  VtkSeriesOptions options;
-  options.compression_level = static_cast<int>(r.config_.integer("output.compression_level"));
-  r.series_ = std::make_unique<VtkSeries>(VtkSeries::resume(run_dir, j.at("frames").get<int>(), options));
+  r.series_ = std::make_unique<VtkSeries>(VtkSeries::resume(run_dir, j.at("frames").get<int>(), series_options(r.config_)));
   return r;
 }
 
@@ -157,7 +162,10 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
   auto last_checkpoint = clock::now(), last_report = clock::now();
   std::int64_t steps_at_report = world_->step_count();
   World& w = *world_;
-  while (!experiment_->done() && w.time() < max_time) {
+  // The experiment ends itself at run.max_time (at its next look); the
+  // guard only bounds a protocol that would not.
+  const double hard_stop = max_time + config_.real("protocol.check_interval") + 2.0 * dt;
+  while (!experiment_->done() && w.time() < hard_stop) {
     w.step();
     experiment_->after_step(w);
     if (w.time() >= next_frame_time_ - 0.5 * dt) write_frame();

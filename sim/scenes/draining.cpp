@@ -65,8 +65,13 @@ void DrainingProtocol::after_step(World& world) {
     last_outflow_time_ = t;
   }
 
+  if (phase_ == DrainPhase::unclogging && below - below_at_clog_ >= criteria_.unclog_particles)
+    flow_resumed_ = true;
   if (t >= criteria_.max_time) {
-    finish(phase_ == DrainPhase::unclogging ? DrainOutcome::still_clogged : DrainOutcome::time_limit);
+    if (phase_ == DrainPhase::unclogging)
+      finish(flow_resumed_ ? DrainOutcome::unclogged : DrainOutcome::still_clogged);
+    else
+      finish(DrainOutcome::time_limit);
     return;
   }
   switch (phase_) {
@@ -101,7 +106,7 @@ void DrainingProtocol::after_step(World& world) {
       break;
     }
     case DrainPhase::unclogging:
-      if (below - below_at_clog_ >= criteria_.unclog_particles) {
+      if (flow_resumed_) {
         // Flow resumed; keep draining until static, then report "unclogged".
         if (rest_for >= criteria_.static_hold) finish(DrainOutcome::unclogged);
       } else if (rest_for >= criteria_.static_hold || t - clog_time_ >= 2.0 * criteria_.clog_time) {
@@ -126,6 +131,7 @@ std::string DrainingProtocol::state_json() const {
   j["clog_time"] = clog_time_;
   j["below_at_clog"] = below_at_clog_;
   j["k_coh_before"] = k_coh_before_;
+  j["flow_resumed"] = flow_resumed_;
   j["opening_pairs"] = opening_pairs_;
   j["t"] = t_;
   j["below"] = below_;
@@ -146,6 +152,7 @@ void DrainingProtocol::restore_state(const std::string& text) {
   clog_time_ = j.at("clog_time").get<double>();
   below_at_clog_ = j.at("below_at_clog").get<int>();
   k_coh_before_ = j.at("k_coh_before").get<double>();
+  flow_resumed_ = j.at("flow_resumed").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();
   t_ = j.at("t").get<std::vector<double>>();
   below_ = j.at("below").get<std::vector<double>>();

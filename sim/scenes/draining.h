@@ -50,6 +50,8 @@ class DrainingProtocol {
   bool settled_by_criterion() const { return settled_by_criterion_; }
   double clog_detected_time() const { return clog_time_; }
   double k_coh_before_unclogging() const { return k_coh_before_; }
+  // After k_coh = 0: at least unclog_particles more particles have left.
+  bool flow_resumed() const { return flow_resumed_; }
   // Particle pairs (i < j) in contact when the stopper was removed.
   const std::vector<std::pair<int, int>>& opening_pairs() const { return opening_pairs_; }
   // Outflow series: time, particles below the box floor, particles over the outlet.
@@ -81,6 +83,7 @@ class DrainingProtocol {
   double clog_time_ = -1.0;
   int below_at_clog_ = 0;
   double k_coh_before_ = 0.0;
+  bool flow_resumed_ = false;
   std::vector<std::pair<int, int>> opening_pairs_;
   std::vector<double> t_, below_, above_;
 };

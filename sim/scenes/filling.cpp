@@ -24,23 +24,35 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   const double r_max = max_radius(spec);
   // 5% clearance between neighbouring bounding circles on the grid.
   const double pitch = 2.1 * r_max;
-  const int per_row = static_cast<int>(std::floor((region.x_max - region.x_min) / pitch));
-  if (per_row < 1)
+  const double half = 0.5 * pitch;
+  // Horizontal room a circle of radius `half` needs beside a side inclined
+  // with cotangent c: half / sin = half sqrt(1 + c^2), beyond the slot half.
+  auto extra = [&](double c) { return half * (std::sqrt(1.0 + c * c) - 1.0); };
+  auto row_range = [&](double y, double& lo, double& hi) {
+    const double h = y - region.y_min;
+    lo = region.x_min - region.cot_left * h + extra(region.cot_left);
+    hi = region.x_max + region.cot_right * h - extra(region.cot_right);
+  };
+  double lo0, hi0;
+  row_range(region.y_min + half, lo0, hi0);
+  if (static_cast<int>(std::floor((hi0 - lo0) / pitch)) < 1)
     throw std::invalid_argument("filling: a region of width " +
                                 std::to_string(region.x_max - region.x_min) +
                                 " m holds no particle of diameter " + std::to_string(2 * r_max) +
                                 " m; expected a width of at least " + std::to_string(pitch) + " m");
-  const double slack = (region.x_max - region.x_min) - per_row * pitch;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int added = 0;
   for (int row = 0; row < region.rows; ++row) {
+    const double y = region.y_min + (row + 0.5) * pitch;
+    double lo, hi;
+    row_range(y, lo, hi);
+    const int per_row = static_cast<int>(std::floor((hi - lo) / pitch));
     // A random horizontal offset per row keeps the rows from stacking into
     // columns (monodisperse grains order readily, paper Section 3).
-    const double offset = slack * unit(rng);
-    const double y = region.y_min + (row + 0.5) * pitch;
+    const double offset = (hi - lo - per_row * pitch) * unit(rng);
     const int layer = first_layer + row / region.rows_per_layer;
     for (int k = 0; k < per_row; ++k) {
-      const Vec2 c(region.x_min + offset + (k + 0.5) * pitch, y);
+      const Vec2 c(lo + offset + (k + 0.5) * pitch, y);
       world.add_particle(draw_particle(spec, c, rng), spec.density, Vec2::Zero(), 0.0, layer);
       ++added;
     }

@@ -13,10 +13,13 @@
 namespace polygran {
 
 struct FillRegion {
-  double x_min, x_max;  // m, the region the particles' bounding circles must stay in
+  double x_min, x_max;  // m, at height y_min: the bounding circles stay inside
   double y_min;         // m, bottom of the first row
   int rows;             // number of rows
   int rows_per_layer = 4;
+  // Inclined sides (a hopper): the left side moves by -cot_left and the right
+  // side by +cot_right per metre of height (0: vertical walls).
+  double cot_left = 0.0, cot_right = 0.0;
 };
 
 // Adds the particles and returns how many were added. Throws

@@ -1,0 +1,88 @@
+#include "scenes/hopper.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "geometry/polygon.h"
+#include "scenes/filling.h"
+
+namespace polygran {
+
+namespace {
+
+// A wall slab from `a` to `b` (its inner face), `thickness` thick on the side
+// of `outward`, with its corners ordered counter-clockwise.
+std::vector<Vec2> slab(const Vec2& a, const Vec2& b, const Vec2& outward, double thickness) {
+  std::vector<Vec2> p = {a, a + thickness * outward, b + thickness * outward, b};
+  if (signed_area(p.data(), 4) < 0) std::swap(p[1], p[3]);
+  return p;
+}
+
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+}
+
+}  // namespace
+
+CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
+  const double d = 2.0 * c.particles.radius;
+  const double largest = 2.0 * max_radius(c.particles) / d;
+  auto require = [](bool ok, const std::string& key, const std::string& what) {
+    if (!ok) throw std::invalid_argument("hopper." + key + ": " + what);
+  };
+  require(c.wall_angle > 0.0 && c.wall_angle <= 90.0, "wall_angle",
+          "must be in (0, 90] degrees, got " + std::to_string(c.wall_angle));
+  require(c.outlet_width > 0.0, "outlet_width", "must be positive");
+  require(c.fill_height >= 2.1 * largest, "fill_height",
+          "holds no row of particles; expected at least " + std::to_string(2.1 * largest) + " d");
+  const double alpha = c.wall_angle * M_PI / 180.0;
+  const double cot = std::cos(alpha) / std::sin(alpha);
+  const double w = c.outlet_width * d, t = c.wall_thickness * d, D = c.collect_depth * d;
+  const double top = (c.fill_height + 5.0) * d;
+  const Vec2 left_foot(-0.5 * w, 0.0), right_foot(0.5 * w, 0.0);
+  const Vec2 left_top = left_foot + Vec2(-cot * top, top), right_top = right_foot + Vec2(cot * top, top);
+  world.add_wall("left wall", slab(left_foot, left_top, Vec2(-std::sin(alpha), -std::cos(alpha)), t));
+  world.add_wall("right wall", slab(right_foot, right_top, Vec2(std::sin(alpha), -std::cos(alpha)), t));
+  CraterScene scene;
+  scene.stopper = world.add_wall("stopper", rectangle(-0.5 * w, -t, 0.5 * w, 0.0));
+  const double half_collect = std::max(right_top.x(), 10.0 * w);
+  world.add_wall("collecting floor", rectangle(-half_collect - t, -D - t, half_collect + t, -D));
+  const double rim = std::min(0.5 * D, 10.0 * d);
+  world.add_wall("collecting left rim", rectangle(-half_collect - t, -D, -half_collect, -D + rim));
+  world.add_wall("collecting right rim", rectangle(half_collect, -D, half_collect + t, -D + rim));
+
+  const double pitch = 2.1 * max_radius(c.particles);
+  FillRegion region{-0.5 * w, 0.5 * w, 0.0, static_cast<int>(std::floor(c.fill_height * d / pitch)),
+                    c.rows_per_layer, cot, cot};
+  try {
+    scene.particle_count = fill_rows(world, c.particles, region, rng);
+  } catch (const std::invalid_argument&) {
+    // The outlet is narrower than a particle: start the filling one row up,
+    // where the walls have opened enough.
+    int skipped = 1;
+    for (;; ++skipped) {
+      region.x_min = -0.5 * w - cot * skipped * pitch;
+      region.x_max = 0.5 * w + cot * skipped * pitch;
+      region.y_min = skipped * pitch;
+      region.rows = std::max(1, static_cast<int>(std::floor(c.fill_height * d / pitch)) - skipped);
+      if (region.x_max - region.x_min >= 3.0 * pitch || skipped > 1000) break;
+    }
+    require(cot > 0.0 && skipped <= 1000, "outlet_width",
+            "vertical walls around an outlet narrower than a particle hold no filling");
+    scene.particle_count = fill_rows(world, c.particles, region, rng);
+  }
+  scene.diameter = d;
+  analysis::CraterGeometry& g = scene.geometry;
+  g.x_left = left_top.x();
+  g.x_right = right_top.x();
+  g.y_floor = 0.0;
+  g.x_outlet_left = -0.5 * w;
+  g.x_outlet_right = 0.5 * w;
+  g.y_collect = -D;
+  g.x_collect_left = -half_collect;
+  g.x_collect_right = half_collect;
+  return scene;
+}
+
+}  // namespace polygran
