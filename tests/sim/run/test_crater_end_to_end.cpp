@@ -28,10 +28,10 @@ double value(const analysis::MetricList& m, const std::string& name) {
   return NAN;
 }
 
-// A small crater: 20 d wide, filled 10 d high, polydisperse 15-gons (the
-// monodisperse ones order on a triangular lattice, paper Section 3).
+// A small crater filled 10 d high with polydisperse 15-gons (the monodisperse
+// ones order on a triangular lattice, paper Section 3).
 CraterOutcome run_crater(const std::string& name, const std::vector<std::string>& extra) {
-  std::vector<std::string> sets = {"crater.box_width=20", "crater.fill_height=10", "crater.outlet_width=6",
+  std::vector<std::string> sets = {"crater.box_width=24", "crater.fill_height=10", "crater.outlet_width=10",
                                    "crater.collect_depth=14", "particles.polydispersity=0.25",
                                    "run.max_time=1.2", "output.frame_interval=0.1",
                                    "protocol.static_hold=0.03"};
@@ -53,31 +53,43 @@ CraterOutcome run_crater(const std::string& name, const std::vector<std::string>
   return o;
 }
 
+// The dry crater is shared by two tests.
+const CraterOutcome& dry_crater() {
+  static const CraterOutcome dry = run_crater("dry", {"law.k_coh=0"});
+  return dry;
+}
+
 TEST(CraterEndToEnd, DryCraterHasEqualSideAnglesOfADryGranulate) {
-  const CraterOutcome dry = run_crater("dry", {"law.k_coh=0"});
+  const CraterOutcome& dry = dry_crater();
   EXPECT_FALSE(dry.clog);
   // Dry frictional polygons: the paper and experiments give 20-23 degrees for
-  // large systems; a box of 20 diameters scatters more. Sensible: 12-40.
-  EXPECT_GT(dry.angle_A, 12.0);
+  // large systems; a box of 24 diameters scatters more. Sensible: 15-40.
+  EXPECT_GT(dry.angle_A, 15.0);
   EXPECT_LT(dry.angle_A, 40.0);
-  EXPECT_GT(dry.angle_B, 12.0);
+  EXPECT_GT(dry.angle_B, 15.0);
   EXPECT_LT(dry.angle_B, 40.0);
   // Mirror-symmetric set-up: the two sides agree within the scatter of a
-  // 10-diameter slope (one particle of height over the base, ~6 degrees).
+  // 7-diameter slope (one particle of height over its base is ~8 degrees).
   EXPECT_NEAR(dry.angle_A, dry.angle_B, 8.0);
-  // Region C lies below the dry side angles (paper Fig. 7).
-  EXPECT_LT(dry.angle_C, 0.5 * (dry.angle_A + dry.angle_B) + 5.0);
+  // Region C lies below the side angles (paper Fig. 7).
+  EXPECT_LT(dry.angle_C, 0.5 * (dry.angle_A + dry.angle_B));
 }
 
 TEST(CraterEndToEnd, StrongCohesionSteepensTheSides) {
-  const CraterOutcome dry = run_crater("dry2", {"law.k_coh=0"});
-  const CraterOutcome wet = run_crater("wet", {"law.k_coh=4e3"});
+  const CraterOutcome& dry = dry_crater();
+  // 3e4 N/m in a 24-diameter box: cohesion strong against the weight of the
+  // slope (the paper's strong regime is reached at larger k_coh in its
+  // 160-diameter box, since cohesive slopes "fail in depth").
+  const CraterOutcome wet = run_crater("wet", {"law.k_coh=3e4"});
   const double a_dry = 0.5 * (dry.angle_A + dry.angle_B), a_wet = 0.5 * (wet.angle_A + wet.angle_B);
   EXPECT_GT(a_wet, a_dry + 10.0) << "dry " << a_dry << " deg, cohesive " << a_wet << " deg";
 }
 
 TEST(CraterEndToEnd, NarrowCohesiveOutletClogsAndFlowsAgainWithoutCohesion) {
-  const CraterOutcome o = run_crater("clog", {"law.k_coh=2e4", "crater.outlet_width=4", "protocol.unclog=true"});
+  // An outlet of 6 diameters, above the dry clogging width of 5-6 (paper
+  // Section 5), glued shut by strong cohesion.
+  const CraterOutcome o = run_crater("clog", {"law.k_coh=5e4", "crater.box_width=20",
+                                              "crater.outlet_width=6", "protocol.unclog=true"});
   EXPECT_TRUE(o.clog);
   EXPECT_TRUE(o.resumed);
   EXPECT_GT(o.discharged, 20.0);
