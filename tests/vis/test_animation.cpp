@@ -1,0 +1,116 @@
+// Run folders: reading series.pvd and its frames, and animations of a run.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <vtkCellData.h>
+#include <vtkPNGReader.h>
+
+#include "fixtures.h"
+#include "vis/animation.h"
+#include "vis/frame.h"
+#include "vis/scenes.h"
+
+namespace polygran::vis {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Particle;
+
+// Three frames of a small heap draining through the outlet.
+fs::path falling_run(const std::string& name) {
+  std::vector<FrameData> frames;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<Particle> ps = test::heap(12, 4, 2, 0.5e-3);
+    for (Particle& p : ps) {
+      if (std::fabs(p.x) < 3e-3) p.y -= 3e-3 * k;
+      p.vy = -0.1 * k;
+      p.contacts = k + 1;
+    }
+    FrameData f;
+    f.particles = test::make_particles(ps);
+    f.walls = test::make_walls(test::crater_box(16e-3, 8e-3, 6e-3, 1e-3, -12e-3));
+    f.contacts = test::make_contacts({{0, 1, -2.5e-3, 0.4e-3, -2.5e-3, 0.6e-3, 1.0 + k}});
+    f.time = 0.1 * k;
+    f.k_coh = 2e5;
+    frames.push_back(f);
+  }
+  return test::write_run(test::scratch_dir(name) / "mono15_k2e5", frames);
+}
+
+TEST(RunFolder, ReadsSeriesInTimeOrder) {
+  const fs::path run = falling_run("series");
+  const std::vector<SeriesEntry> s = read_series(run);
+  ASSERT_EQ(s.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(s[static_cast<std::size_t>(k)].time, 0.1 * k);
+    EXPECT_EQ(s[static_cast<std::size_t>(k)].frame, k);
+    EXPECT_TRUE(fs::exists(s[static_cast<std::size_t>(k)].particles));
+    EXPECT_TRUE(fs::exists(s[static_cast<std::size_t>(k)].contacts));
+    EXPECT_TRUE(fs::exists(s[static_cast<std::size_t>(k)].walls));
+  }
+  EXPECT_THROW(read_series(run / "nope"), std::runtime_error);
+}
+
+TEST(RunFolder, LoadsAFrameWithItsFieldData) {
+  const fs::path run = falling_run("load");
+  const FrameData last = load_frame(run, -1);
+  EXPECT_NEAR(last.time, 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(last.k_coh, 2e5);
+  EXPECT_EQ(last.frame, 2);
+  EXPECT_EQ(last.series, "mono15_k2e5");
+  ASSERT_NE(last.particles, nullptr);
+  EXPECT_EQ(last.particles->GetNumberOfCells(), 12 + 10 + 8 + 6);
+  EXPECT_NE(last.particles->GetCellData()->GetArray("layer"), nullptr);
+  EXPECT_EQ(last.contacts->GetNumberOfCells(), 1);
+  EXPECT_EQ(last.walls->GetNumberOfCells(), 6);
+  EXPECT_NEAR(mean_diameter(last), 1e-3, 1e-12);
+  const FrameData first = load_frame(run, 0);
+  EXPECT_NEAR(first.time, 0.0, 1e-12);
+  EXPECT_THROW(load_frame(run, 3), std::out_of_range);
+  // What was read renders like what was built.
+  EXPECT_NO_THROW(render_layers(last, FigureOptions{}));
+}
+
+TEST(Animation, WritesOneFramePerEntryOfEqualSize) {
+  const fs::path run = falling_run("anim");
+  const fs::path out = run / "figures" / "anim";
+  AnimationOptions o;
+  o.kind = AnimationOptions::Kind::Field;
+  o.field = "speed";
+  o.figure.width = 320;
+  const std::vector<fs::path> frames = render_animation(run, out, o);
+  ASSERT_EQ(frames.size(), 3u);
+  int w = -1, h = -1;
+  for (const fs::path& p : frames) {
+    ASSERT_TRUE(fs::exists(p)) << p;
+    vtkNew<vtkPNGReader> r;
+    r->SetFileName(p.string().c_str());
+    r->Update();
+    const int* d = r->GetOutput()->GetDimensions();
+    if (w < 0) w = d[0], h = d[1];
+    EXPECT_EQ(d[0], w);
+    EXPECT_EQ(d[1], h);
+  }
+  EXPECT_EQ(frames.front().filename(), "frame_000000.png");
+  o.kind = AnimationOptions::Kind::ForceChains;
+  o.every = 2;
+  EXPECT_EQ(render_animation(run, out / "chains", o).size(), 2u);
+  o.kind = AnimationOptions::Kind::Layers;
+  o.first = -1;
+  EXPECT_EQ(render_animation(run, out / "last", o).size(), 1u);
+}
+
+TEST(Animation, EncodesMp4WhenFfmpegIsInstalled) {
+  if (!ffmpeg_available()) GTEST_SKIP() << "ffmpeg is not installed (Debian package ffmpeg): no mp4";
+  const fs::path run = falling_run("mp4");
+  AnimationOptions o;
+  o.figure.width = 321;  // odd: the encoder pads to even sizes
+  render_animation(run, run / "frames_png", o);
+  const fs::path mp4 = run / "figures" / "run.mp4";
+  ASSERT_TRUE(encode_mp4(run / "frames_png", mp4, 5));
+  EXPECT_GT(fs::file_size(mp4), 1000u);
+}
+
+}  // namespace
+}  // namespace polygran::vis

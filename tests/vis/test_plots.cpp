@@ -1,0 +1,154 @@
+// Plots with VTK's Charts on the off-screen context, and the CSV tables.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "image_compare.h"
+#include "vis/plots.h"
+
+namespace polygran::vis {
+namespace {
+
+const char* kSweep =
+    "# a sweep: one row per run\n"
+    "k_coh[N/m],angle_A[deg],angle_B[deg],angle_C[deg],contact_length[d],contacts_per_particle,"
+    "persistence_C,series\n"
+    "0,21,22,15,0.010,3.9,0.20,poly15\n"
+    "5e4,23,24,17,0.020,4.0,0.30,poly15\n"
+    "1e5,26,27,19,0.031,4.2,0.41,poly15\n"
+    "2e5,31,30,21,0.050,4.5,0.55,poly15\n"
+    "3.5e5,38,36,24,0.090,4.9,0.70,poly15\n"
+    "0,20,21,14,0.011,3.95,0.22,mono15\n"
+    "1e5,25,26,18,0.032,4.05,0.42,mono15\n"
+    "3.5e5,37,37,nan,0.085,4.1,0.66,mono15\n";
+
+std::vector<LabelledTable> spectra() {
+  std::vector<LabelledTable> runs;
+  for (double k : {0.0, 1e5, 3.5e5}) {
+    std::string csv = "mode,wavenumber[1/l],power_A[d^2],power_B[d^2],power_AB[d^2]\n";
+    for (int m = 0; m < 40; ++m) {
+      const double p = (0.01 + k * 1e-6) * std::pow(m + 1.0, -1.5);
+      csv += std::to_string(m) + "," + std::to_string(m) + ",1,1," + std::to_string(p) + "\n";
+    }
+    runs.push_back({k_coh_label(k), parse_csv(csv)});
+  }
+  return runs;
+}
+
+PlotOptions small() {
+  PlotOptions o;
+  o.width = 480;
+  o.height = 360;
+  return o;
+}
+
+void expect_baseline(const Figure& f, const std::string& name) {
+  const test::Comparison c = test::compare_with_baseline(f, name);
+  EXPECT_TRUE(c.passed) << c.message;
+  if (c.passed) std::printf("%s\n", c.message.c_str());
+}
+
+int count_near(const Figure& f, const Rgb& c, int tol = 10) {
+  int n = 0;
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) {
+      const auto p = f.pixel(i, j);
+      if (std::abs(p[0] - c.r8()) <= tol && std::abs(p[1] - c.g8()) <= tol && std::abs(p[2] - c.b8()) <= tol) ++n;
+    }
+  return n;
+}
+
+TEST(Csv, ParsesHeaderUnitsCommentsAndQuotes) {
+  const Table t = parse_csv("# comment\n\na[m], \"b, c\" ,name\n1, 2.5,\"x \"\"y\"\"\"\nnan,inf,z\n3,,w\n");
+  ASSERT_EQ(t.columns.size(), 3u);
+  EXPECT_EQ(t.columns[1], "b, c");
+  EXPECT_EQ(t.find("a"), 0);
+  EXPECT_EQ(t.find("a[m]"), 0);
+  EXPECT_EQ(t.unit("a"), "m");
+  EXPECT_EQ(t.unit("name"), "");
+  const std::vector<double> a = t.numbers("a");
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a[0], 1);
+  EXPECT_TRUE(std::isnan(a[1]));
+  const std::vector<double> b = t.numbers("b, c");
+  EXPECT_TRUE(std::isinf(b[1]));
+  EXPECT_TRUE(std::isnan(b[2]));  // empty cell
+  EXPECT_EQ(t.strings("name")[0], "x \"y\"");
+  EXPECT_THROW(t.numbers("missing"), std::invalid_argument);
+}
+
+TEST(Csv, ReadsFilesAndComplainsAboutMissingOnes) {
+  EXPECT_THROW(read_csv("/nonexistent/sweep.csv"), std::runtime_error);
+}
+
+TEST(Csv, SeriesGroupedByAColumn) {
+  const Table t = parse_csv(kSweep);
+  const auto s = table_series(t, "k_coh", {"angle_C"}, {}, PlotSeries::Style::Points, "series");
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].label, "poly15");
+  EXPECT_EQ(s[0].x.size(), 5u);
+  EXPECT_EQ(s[1].x.size(), 2u);  // the nan row is skipped
+  const auto two = table_series(t, "k_coh", {"angle_A", "angle_B"}, {"A", "B"}, PlotSeries::Style::Points);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[1].label, "B");
+  EXPECT_EQ(two[1].y.size(), 8u);
+}
+
+TEST(Plots, AngleOfReposeABMatchesBaseline) {
+  const Figure f = plot_angle_of_repose_AB(parse_csv(kSweep), {}, small());
+  EXPECT_EQ(f.width(), 480);
+  EXPECT_EQ(f.height(), 360);
+  EXPECT_GT(count_near(f, palette::series(0)), 50);  // region A markers
+  EXPECT_GT(count_near(f, palette::series(1)), 50);  // region B markers
+  expect_baseline(f, "plot_angle_ab");
+}
+
+TEST(Plots, AngleOfReposeCGroupedMatchesBaseline) {
+  PlotOptions o = small();
+  o.group_by = "series";
+  expect_baseline(plot_angle_of_repose_C(parse_csv(kSweep), {}, o), "plot_angle_c");
+}
+
+TEST(Plots, SpectraLogLogMatchBaseline) {
+  const Figure f = plot_spectra(spectra(), "wavenumber", "power_AB", small());
+  for (int k = 0; k < 3; ++k) EXPECT_GT(count_near(f, palette::series(k), 30), 100) << "line " << k;
+  expect_baseline(f, "plot_spectra");
+}
+
+TEST(Plots, EverySweepFigureRenders) {
+  const Table t = parse_csv(kSweep);
+  PlotOptions o = small();
+  o.group_by = "series";
+  for (const Figure& f : {plot_contact_length(t, {}, o), plot_contacts_per_particle(t, {}, o),
+                          plot_persistence(t, {}, o)}) {
+    EXPECT_EQ(f.width(), 480);
+    EXPECT_GT(count_near(f, palette::series(0)), 30);
+    EXPECT_GT(count_near(f, palette::series(1)), 30);
+  }
+}
+
+TEST(Plots, ColumnNamesAreParameters) {
+  const Table t = parse_csv("kc,phiA,phiB\n0,20,21\n1e5,25,26\n");
+  SweepColumns c;
+  c.k_coh = "kc";
+  c.angle_A = "phiA";
+  c.angle_B = "phiB";
+  EXPECT_NO_THROW(plot_angle_of_repose_AB(t, c, small()));
+  EXPECT_THROW(plot_angle_of_repose_AB(t, {}, small()), std::invalid_argument);
+}
+
+TEST(Plots, OutflowMatchesBaseline) {
+  std::string csv = "t[s],below,above\n";
+  for (int i = 0; i < 60; ++i)
+    csv += std::to_string(0.05 * i) + "," + std::to_string(std::min(400.0, 12.0 * i)) + "," +
+           std::to_string(std::max(0.0, 300 - 6.0 * i)) + "\n";
+  expect_baseline(plot_outflow({{"poly15", parse_csv(csv)}}, "t", {"below", "above"}, small()), "plot_outflow");
+}
+
+TEST(Plots, EmptySeriesStillGiveAnImage) {
+  const Figure f = plot_xy({}, small());
+  EXPECT_EQ(f.width(), 480);
+}
+
+}  // namespace
+}  // namespace polygran::vis

@@ -1,0 +1,114 @@
+// Internal to polygran_vis: the layout and annotation machinery shared by the
+// scene figures and the plots. Not part of the documented API.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include "vis/figure.h"
+#include "vis/offscreen_context.h"
+#include "vis/palette.h"
+
+class vtkActor;
+class vtkActor2D;
+class vtkLookupTable;
+class vtkPolyData;
+class vtkRenderer;
+class vtkTextProperty;
+
+namespace polygran::vis::detail {
+
+// The font file of every figure: DejaVu Sans (Debian's fonts-dejavu-core,
+// full Unicode) if installed, else "" = VTK's embedded Arial (ASCII is safe).
+const std::string& font_file();
+bool unicode_text();  // true when font_file() is DejaVu
+
+void style_text(vtkTextProperty* p, int size_px, const Rgb& color, bool bold = false);
+// Width and height in pixels of `s` drawn at size_px.
+std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold = false);
+
+// 3 significant digits; powers of ten as "3.5·10⁵" (or "3.5e5" without Unicode).
+std::string format_number(double v, int significant = 3);
+// "10⁻³" (or "1e-3" without Unicode).
+std::string power_of_ten(int exponent);
+// "1.2 s", "12.3 ms", ... for times; "1.00 mm" etc. for lengths.
+std::string format_time(double seconds);
+std::string format_length(double metres);
+
+// Round "nice" ticks (1, 2, 5 x 10^k) covering [lo, hi], about `target` of them.
+std::vector<double> nice_ticks(double lo, double hi, int target = 5);
+
+// Polygons (or lines) in pixel coordinates of the overlay.
+vtkSmartPointer<vtkActor2D> make_2d_actor(vtkPolyData* pixels, const Rgb& color,
+                                          double opacity = 1.0, double line_width = 1.0);
+// Rectangle as a polygon cell.
+void append_rect(vtkPolyData* into, double x0, double y0, double x1, double y1);
+
+// Polydata drawn flat (no lighting) in world coordinates, one colour per cell
+// (rgb: 3 unsigned char per cell) or a single colour.
+vtkSmartPointer<vtkActor> make_flat_actor(vtkPolyData* data, const std::vector<Rgb>* cell_colors,
+                                          const Rgb& color, double opacity = 1.0);
+
+// A figure of one or more scenes of the simulation plane side by side, with
+// a bottom strip (scale bar, caption), an optional title above each scene and
+// an optional colour bar on the right.
+class SceneFigure {
+public:
+  struct Layout {
+    std::vector<Rect> worlds;  // one per scene, left to right
+    bool colorbar = false;
+    bool titles = false;
+    bool scale_bar = true;
+    // The caption, its parts separated by "  |  "; wrapped at the separators
+    // onto up to three lines when it does not fit on one.
+    std::string caption;
+  };
+  SceneFigure(const FigureOptions& options, const Layout& layout);
+  ~SceneFigure();
+
+  int font() const { return font_; }
+  int scenes() const { return static_cast<int>(views_.size()); }
+  vtkRenderer* scene(int i) const;
+  vtkRenderer* overlay() const;
+  const SceneView& view(int i) const { return views_[static_cast<std::size_t>(i)]; }
+
+  // Text in overlay pixels; hjust/vjust 0 = left/bottom, 1 = centre, 2 = right/top.
+  void add_text(const std::string& s, double x, double y, int size_px, const Rgb& color,
+                int hjust = 0, int vjust = 0, bool bold = false, double orientation = 0);
+  // One title above each scene, all in the same (largest fitting) size.
+  void add_titles(const std::vector<std::string>& titles);
+  // A bar of a round number of diameters d under scene 0, labelled, above
+  // the caption (which the constructor draws).
+  void add_scale_bar(double d);
+  // Colour bar right of the scenes. discrete: integer classes lo..hi.
+  void add_colorbar(vtkLookupTable* lut, double lo, double hi, bool log_scale, bool discrete,
+                    const std::string& title);
+
+  Figure finish();
+
+private:
+  int font_ = 12;
+  int margin_ = 8;
+  int strip_ = 0;
+  int bar_y_ = 0;  // bottom of the scale bar
+  int caption_size_ = 0;
+  std::vector<std::string> caption_lines_;
+  void draw_caption();
+  int colorbar_width_ = 0;
+  int title_height_ = 0;
+  std::unique_ptr<OffscreenCanvas> canvas_;
+  vtkSmartPointer<vtkRenderer> background_;
+  std::vector<vtkSmartPointer<vtkRenderer>> scene_renderers_;
+  vtkSmartPointer<vtkRenderer> overlay_;
+  std::vector<SceneView> views_;
+};
+
+// The caption line of a frame.
+std::string frame_caption(const std::string& series, double k_coh, double time, int frame,
+                          const std::string& extra);
+
+}  // namespace polygran::vis::detail

@@ -1,0 +1,539 @@
+#include "vis/plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include <vtkAxis.h>
+#include <vtkBrush.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkPlotPoints.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkStringArray.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+#include "vis/figure_builder.h"
+#include "vis/offscreen_context.h"
+
+namespace fs = std::filesystem;
+
+namespace polygran::vis {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string base_name(const std::string& column) {
+  const auto bracket = column.find('[');
+  return trim(bracket == std::string::npos ? column : column.substr(0, bracket));
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  return out;
+}
+
+// "d^2" -> "d²" where the font has it.
+std::string pretty_unit(std::string u) {
+  if (u == "d") return "particle diameters";
+  if (!detail::unicode_text()) return u;
+  const std::pair<const char*, const char*> subs[] = {{"^2", "²"}, {"^3", "³"}, {"^-1", "⁻¹"}};
+  for (const auto& [from, to] : subs) {
+    for (auto p = u.find(from); p != std::string::npos; p = u.find(from)) u.replace(p, std::string(from).size(), to);
+  }
+  return u;
+}
+
+std::string with_unit(const std::string& label, const std::string& unit) {
+  return unit.empty() ? label : label + " (" + pretty_unit(unit) + ")";
+}
+
+const int kMarkers[] = {vtkPlotPoints::CIRCLE, vtkPlotPoints::SQUARE, vtkPlotPoints::DIAMOND,
+                        vtkPlotPoints::PLUS, vtkPlotPoints::CROSS};
+
+PlotOptions sweep_defaults(PlotOptions o, const Table& t, const std::string& k_coh) {
+  if (o.x_label.empty()) {
+    if (o.x_scale == 1) o.x_scale = 1e-5;
+    const std::string unit = t.has(k_coh) ? t.unit(k_coh) : "";
+    const std::string u = unit.empty() ? "N/m" : unit;
+    if (std::fabs(o.x_scale - 1e-5) < 1e-12)
+      o.x_label = "k_coh (" + std::string(detail::unicode_text() ? "10⁵ " : "1e5 ") + u + ")";
+    else
+      o.x_label = with_unit("k_coh", u);
+  }
+  return o;
+}
+
+Figure sweep_plot(const Table& sweep, const std::string& k_coh, const std::vector<std::string>& ys,
+                  const std::vector<std::string>& labels, PlotOptions o,
+                  const std::string& default_title, const std::string& default_y_label,
+                  const std::string& default_unit) {
+  o = sweep_defaults(std::move(o), sweep, k_coh);
+  if (o.title.empty()) o.title = default_title;
+  if (o.y_label.empty()) {
+    const std::string unit = sweep.unit(ys.front());
+    o.y_label = with_unit(default_y_label, unit.empty() ? default_unit : unit);
+  }
+  return plot_xy(table_series(sweep, k_coh, ys, labels, PlotSeries::Style::Points, o.group_by), o);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ Table
+
+int Table::find(const std::string& name) const {
+  const std::string want = trim(name);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == want) return static_cast<int>(i);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (base_name(columns[i]) == base_name(want)) return static_cast<int>(i);
+  return -1;
+}
+
+static int require(const Table& t, const std::string& name) {
+  const int i = t.find(name);
+  if (i < 0) {
+    std::string have;
+    for (const std::string& c : t.columns) have += (have.empty() ? "" : ", ") + c;
+    throw std::invalid_argument("table has no column '" + name + "' (columns: " + have + ")");
+  }
+  return i;
+}
+
+std::string Table::unit(const std::string& name) const {
+  const std::string& c = columns[static_cast<std::size_t>(require(*this, name))];
+  const auto a = c.find('['), b = c.rfind(']');
+  return a == std::string::npos || b == std::string::npos || b < a ? "" : c.substr(a + 1, b - a - 1);
+}
+
+std::vector<double> Table::numbers(const std::string& name) const {
+  const std::size_t i = static_cast<std::size_t>(require(*this, name));
+  std::vector<double> out;
+  out.reserve(rows.size());
+  for (const auto& row : rows) {
+    double v = std::nan("");
+    if (i < row.size() && !row[i].empty()) {
+      char* end = nullptr;
+      const double d = std::strtod(row[i].c_str(), &end);
+      if (end != row[i].c_str() && trim(end).empty()) v = d;
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::string> Table::strings(const std::string& name) const {
+  const std::size_t i = static_cast<std::size_t>(require(*this, name));
+  std::vector<std::string> out;
+  for (const auto& row : rows) out.push_back(i < row.size() ? row[i] : std::string());
+  return out;
+}
+
+Table parse_csv(const std::string& text) {
+  Table t;
+  std::istringstream in(text);
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    const std::string s = trim(line);
+    if (s.empty() || s[0] == '#') continue;
+    std::vector<std::string> cells = split_csv_line(line);
+    if (header) {
+      t.columns = std::move(cells);
+      header = false;
+    } else {
+      cells.resize(t.columns.size());
+      t.rows.push_back(std::move(cells));
+    }
+  }
+  return t;
+}
+
+Table read_csv(const fs::path& csv) {
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error("cannot read " + csv.string());
+  std::stringstream buf;
+  buf << in.rdbuf();
+  Table t = parse_csv(buf.str());
+  if (t.columns.empty()) throw std::runtime_error(csv.string() + " has no header line");
+  return t;
+}
+
+// ------------------------------------------------------------------ plots
+
+std::vector<PlotSeries> table_series(const Table& table, const std::string& x,
+                                     const std::vector<std::string>& ys,
+                                     const std::vector<std::string>& labels,
+                                     PlotSeries::Style style, const std::string& group_by) {
+  const std::vector<double> xs = table.numbers(x);
+  std::vector<std::string> groups(table.rows.size());
+  std::vector<std::string> order;  // group values in order of appearance
+  const bool grouped = !group_by.empty() && table.has(group_by);
+  if (grouped) groups = table.strings(group_by);
+  for (const std::string& g : groups)
+    if (std::find(order.begin(), order.end(), g) == order.end()) order.push_back(g);
+  std::vector<PlotSeries> out;
+  for (std::size_t k = 0; k < ys.size(); ++k) {
+    const std::vector<double> yv = table.numbers(ys[k]);
+    const std::string label = k < labels.size() && !labels[k].empty() ? labels[k] : base_name(ys[k]);
+    for (const std::string& g : order) {
+      PlotSeries s;
+      s.style = style;
+      s.label = grouped ? (ys.size() > 1 ? label + " (" + g + ")" : g) : label;
+      for (std::size_t r = 0; r < xs.size(); ++r) {
+        if (groups[r] != g || !std::isfinite(xs[r]) || !std::isfinite(yv[r])) continue;
+        s.x.push_back(xs[r]);
+        s.y.push_back(yv[r]);
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  return out;
+}
+
+Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
+  const int W = std::max(200, o.width), H = std::max(150, o.height);
+  const int font = font_pixels(o.font_pt, o.print_width_cm, W);
+  const int tick_font = static_cast<int>(std::lround(0.85 * font));
+
+  // Points in plot space: scaled, and log10 on log axes (VTK's own log axes
+  // are not used: they mislay lines in 9.1; ticks are ours in any case).
+  struct Prepared {
+    std::string label;
+    PlotSeries::Style style;
+    std::vector<std::pair<double, double>> pts;
+  };
+  std::vector<Prepared> prepared;
+  double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
+    Prepared p{s.label.empty() ? "series " + std::to_string(k + 1) : s.label, s.style, {}};
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+      double x = s.x[i] * o.x_scale, y = s.y[i] * o.y_scale;
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      if ((o.log_x && x <= 0) || (o.log_y && y <= 0)) continue;
+      if (o.log_x) x = std::log10(x);
+      if (o.log_y) y = std::log10(y);
+      p.pts.emplace_back(x, y);
+      xlo = std::min(xlo, x), xhi = std::max(xhi, x), ylo = std::min(ylo, y), yhi = std::max(yhi, y);
+    }
+    if (p.style != PlotSeries::Style::Points) std::sort(p.pts.begin(), p.pts.end());
+    prepared.push_back(std::move(p));
+  }
+  auto axis_range = [](double lo, double hi, bool log, const std::optional<std::pair<double, double>>& given,
+                       bool from_zero) {
+    if (given && given->second > given->first) {
+      if (!log) return *given;
+      if (given->first > 0) return std::make_pair(std::log10(given->first), std::log10(given->second));
+    }
+    if (lo > hi) return std::make_pair(0.0, 1.0);  // no data
+    if (!(hi > lo)) {
+      const double h = log ? 0.5 : (lo == 0 ? 1.0 : 0.1 * std::fabs(lo));
+      return std::make_pair(lo - h, hi + h);
+    }
+    const double pad = 0.05 * (hi - lo);
+    double a = lo - pad, b = hi + pad;
+    if (!log && from_zero && lo >= 0 && a < 0) a = 0 - 0.02 * (hi - lo);
+    return std::make_pair(a, b);
+  };
+  const auto xr = axis_range(xlo, xhi, o.log_x, o.x_range, true);
+  const auto yr = axis_range(ylo, yhi, o.log_y, o.y_range, false);
+
+  // Ticks: positions in plot space and their labels.
+  auto make_ticks = [&](std::pair<double, double> r, bool log, int target) {
+    std::vector<std::pair<double, std::string>> ticks;
+    if (log) {
+      const int e0 = static_cast<int>(std::floor(r.first)), e1 = static_cast<int>(std::ceil(r.second));
+      const bool minor = e1 - e0 <= 5;
+      const bool few = r.second - r.first <= 2.5;
+      for (int e = e0; e <= e1; ++e) {
+        for (int m = 1; m <= 9; ++m) {
+          const double pos = e + std::log10(static_cast<double>(m));
+          if (pos < r.first - 1e-9 || pos > r.second + 1e-9) continue;
+          if (m == 1) {
+            const double v = std::pow(10.0, e);
+            ticks.emplace_back(pos, few ? detail::format_number(v) : detail::power_of_ten(e));
+          } else if (minor) {
+            const bool label = few && (m == 2 || m == 5);
+            ticks.emplace_back(pos, label ? detail::format_number(m * std::pow(10.0, e)) : std::string());
+          }
+        }
+      }
+    } else {
+      const std::vector<double> t = detail::nice_ticks(r.first, r.second, target);
+      const double step = t.size() > 1 ? t[1] - t[0] : 1;
+      double biggest = 0;
+      for (double v : t) biggest = std::max(biggest, std::fabs(v));
+      const bool scientific = biggest >= 1e5 || (biggest > 0 && biggest < 1e-3);
+      // The same number of decimals on every tick, enough for the step.
+      const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+      for (double v : t) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+        ticks.emplace_back(v, scientific ? detail::format_number(v, 3) : std::string(buf));
+      }
+    }
+    return ticks;
+  };
+  const auto xticks = make_ticks(xr, o.log_x, std::clamp(W / (7 * font), 3, 8));
+  const auto yticks = make_ticks(yr, o.log_y, std::clamp(H / (3 * font), 3, 8));
+
+  // Layout of the plot rectangle.
+  int widest_y = 0, last_x = 0;
+  for (const auto& [pos, label] : yticks) widest_y = std::max(widest_y, detail::text_extent(label, tick_font)[0]);
+  for (const auto& [pos, label] : xticks)
+    if (!label.empty()) last_x = detail::text_extent(label, tick_font)[0];
+  const int margin = std::max(6, static_cast<int>(std::lround(0.5 * font)));
+  const int tick_len = std::max(4, static_cast<int>(std::lround(0.3 * font)));
+  const int left = margin + (o.y_label.empty() ? 0 : static_cast<int>(1.4 * font)) + widest_y + tick_len +
+                   static_cast<int>(0.5 * font);
+  const int bottom = margin + (o.x_label.empty() ? 0 : static_cast<int>(1.4 * font)) +
+                     static_cast<int>(1.2 * tick_font) + tick_len + static_cast<int>(0.3 * font);
+  const int top = margin + (o.title.empty() ? static_cast<int>(0.5 * font) : static_cast<int>(1.7 * font));
+  const int right = std::max(margin + last_x / 2, font);
+
+  Figure figure;
+  OffscreenCanvas canvas(W, H, o.multisamples);
+  {
+    // The view holds the canvas's window: it lives in this scope only.
+    vtkNew<vtkContextView> view;
+    view->SetRenderWindow(canvas.window());
+    view->GetRenderer()->SetBackground(1, 1, 1);
+    vtkNew<vtkChartXY> chart;
+    view->GetScene()->AddItem(chart);
+    chart->SetLayoutStrategy(vtkChart::AXES_TO_RECT);
+    chart->SetSize(vtkRectf(static_cast<float>(left), static_cast<float>(bottom),
+                            static_cast<float>(W - left - right), static_cast<float>(H - bottom - top)));
+    auto setup_axis = [&](vtkAxis* axis, const std::string& title, std::pair<double, double> r,
+                          const std::vector<std::pair<double, std::string>>& ticks) {
+      (void)title;  // drawn by us below: VTK places it over wide tick labels
+      axis->SetTitle("");
+      axis->SetTitleVisible(false);
+      detail::style_text(axis->GetLabelProperties(), tick_font, palette::text);
+      axis->GetPen()->SetColor(palette::text.r8(), palette::text.g8(), palette::text.b8());
+      axis->GetPen()->SetWidth(std::max(1.0f, font / 18.0f));
+      axis->SetGridVisible(true);
+      axis->GetGridPen()->SetColor(225, 225, 225);
+      axis->GetGridPen()->SetWidth(std::max(1.0f, font / 24.0f));
+      axis->SetTickLength(static_cast<float>(tick_len));
+      axis->SetLabelOffset(static_cast<float>(0.3 * font));
+      axis->SetBehavior(vtkAxis::FIXED);
+      axis->SetRange(r.first, r.second);
+      vtkNew<vtkDoubleArray> positions;
+      vtkNew<vtkStringArray> labels;
+      for (const auto& [pos, label] : ticks) {
+        positions->InsertNextValue(pos);
+        labels->InsertNextValue(label);
+      }
+      axis->SetCustomTickPositions(positions, labels);
+    };
+    setup_axis(chart->GetAxis(vtkAxis::BOTTOM), o.x_label, xr, xticks);
+    setup_axis(chart->GetAxis(vtkAxis::LEFT), o.y_label, yr, yticks);
+
+    int plotted = 0;
+    for (std::size_t k = 0; k < prepared.size(); ++k) {
+      const Prepared& p = prepared[k];
+      if (p.pts.empty()) continue;
+      vtkNew<vtkTable> table;
+      vtkNew<vtkDoubleArray> xa, ya;
+      xa->SetName("x");
+      ya->SetName(p.label.c_str());
+      for (const auto& [x, y] : p.pts) {
+        xa->InsertNextValue(x);
+        ya->InsertNextValue(y);
+      }
+      table->AddColumn(xa);
+      table->AddColumn(ya);
+      vtkPlot* plot = chart->AddPlot(p.style == PlotSeries::Style::Points ? vtkChart::POINTS : vtkChart::LINE);
+      plot->SetInputData(table, 0, 1);
+      plot->SetLabel(p.label);
+      const Rgb c = palette::series(static_cast<int>(k));
+      plot->SetColor(c.r8(), c.g8(), c.b8(), 255);
+      plot->SetWidth(std::max(1.5f, font / 9.0f));
+      if (auto* pp = vtkPlotPoints::SafeDownCast(plot)) {
+        pp->SetMarkerStyle(p.style == PlotSeries::Style::Lines ? vtkPlotPoints::NONE : kMarkers[k % 5]);
+        pp->SetMarkerSize(std::max(7.0f, 0.42f * font));
+      }
+      ++plotted;
+    }
+    if (o.legend && plotted >= 2) {
+      chart->SetShowLegend(true);
+      vtkChartLegend* legend = chart->GetLegend();
+      const int legend_font = static_cast<int>(std::lround(0.8 * font));
+      detail::style_text(legend->GetLabelProperties(), legend_font, palette::text);
+      legend->SetLabelSize(legend_font);
+      legend->GetBrush()->SetColor(255, 255, 255, 235);
+      legend->GetPen()->SetColor(180, 180, 180);
+      legend->SetSymbolWidth(static_cast<int>(std::lround(1.6 * font)));
+      legend->SetPadding(std::max(4, font / 4));
+      using C = PlotOptions::Corner;
+      const bool at_left = o.legend_corner == C::TopLeft || o.legend_corner == C::BottomLeft;
+      const bool at_top = o.legend_corner == C::TopLeft || o.legend_corner == C::TopRight;
+      legend->SetHorizontalAlignment(at_left ? vtkChartLegend::LEFT : vtkChartLegend::RIGHT);
+      legend->SetVerticalAlignment(o.legend_corner == C::Right ? vtkChartLegend::CENTER
+                                   : at_top                   ? vtkChartLegend::TOP
+                                                              : vtkChartLegend::BOTTOM);
+    }
+    auto add_text = [&](const std::string& text, double x, double y, int size, bool bold, double angle) {
+      vtkNew<vtkTextActor> t;
+      t->SetInput(text.c_str());
+      detail::style_text(t->GetTextProperty(), size, palette::text, bold);
+      t->GetTextProperty()->SetJustificationToCentered();
+      t->GetTextProperty()->SetVerticalJustificationToCentered();
+      t->GetTextProperty()->SetOrientation(angle);
+      t->SetPosition(x, y);
+      view->GetRenderer()->AddActor2D(t);
+    };
+    const double plot_cx = left + 0.5 * (W - left - right), plot_cy = bottom + 0.5 * (H - bottom - top);
+    if (!o.x_label.empty()) add_text(o.x_label, plot_cx, margin + 0.6 * font, font, false, 0);
+    if (!o.y_label.empty()) add_text(o.y_label, margin + 0.6 * font, plot_cy, font, false, 90);
+    if (!o.title.empty()) {
+      vtkNew<vtkTextActor> title;
+      title->SetInput(o.title.c_str());
+      int size = static_cast<int>(std::lround(1.05 * font));
+      while (size > 8 && detail::text_extent(o.title, size, true)[0] > W - 2 * margin) --size;
+      detail::style_text(title->GetTextProperty(), size, palette::text, true);
+      title->GetTextProperty()->SetJustificationToCentered();
+      title->GetTextProperty()->SetVerticalJustificationToTop();
+      title->SetPosition(0.5 * W, H - margin);
+      view->GetRenderer()->AddActor2D(title);
+    }
+    figure.image = canvas.capture();
+  }
+  return figure;
+}
+
+Figure plot_angle_of_repose_AB(const Table& sweep, const SweepColumns& c, PlotOptions o) {
+  o.legend_corner = PlotOptions::Corner::TopLeft;
+  return sweep_plot(sweep, c.k_coh, {c.angle_A, c.angle_B}, {"region A", "region B"}, o,
+                    "Angle of repose above the drain (A, B)", "angle of repose", "deg");
+}
+
+Figure plot_angle_of_repose_C(const Table& sweep, const SweepColumns& c, PlotOptions o) {
+  o.legend_corner = PlotOptions::Corner::TopLeft;
+  return sweep_plot(sweep, c.k_coh, {c.angle_C}, {"region C"}, o,
+                    "Angle of repose below the drain (C)", "angle of repose", "deg");
+}
+
+Figure plot_contact_length(const Table& sweep, const SweepColumns& c, PlotOptions o) {
+  o.legend_corner = PlotOptions::Corner::TopLeft;
+  return sweep_plot(sweep, c.k_coh, {c.contact_length}, {"mean contact length"}, o,
+                    "Contact length of neighbouring particles", "mean contact length", "");
+}
+
+Figure plot_contacts_per_particle(const Table& sweep, const SweepColumns& c, PlotOptions o) {
+  o.legend_corner = PlotOptions::Corner::TopLeft;
+  return sweep_plot(sweep, c.k_coh, {c.contacts_per_particle}, {"contacts per particle"}, o,
+                    "Average number of contacts (A, B, C)", "contacts per particle", "");
+}
+
+Figure plot_persistence(const Table& sweep, const SweepColumns& c, PlotOptions o) {
+  o.legend_corner = PlotOptions::Corner::TopLeft;
+  if (o.y_scale == 1) {
+    bool fractions = true;
+    for (double v : sweep.numbers(c.persistence))
+      if (std::isfinite(v) && v > 1.0) fractions = false;
+    if (fractions) o.y_scale = 100;
+  }
+  if (o.y_label.empty()) o.y_label = "still in contact (%)";
+  return sweep_plot(sweep, c.k_coh, {c.persistence}, {"region C"}, o,
+                    "Neighbours at the start still in contact at the end", "still in contact", "%");
+}
+
+Figure plot_spectra(const std::vector<LabelledTable>& runs, const std::string& x,
+                    const std::string& y, PlotOptions o) {
+  std::vector<PlotSeries> series;
+  std::string x_unit, y_unit;
+  for (const LabelledTable& run : runs) {
+    PlotSeries s;
+    s.label = run.label;
+    s.style = PlotSeries::Style::Lines;
+    const std::vector<double> xs = run.table.numbers(x), ys = run.table.numbers(y);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      if (!(xs[i] > 0) || !(ys[i] > 0)) continue;
+      s.x.push_back(xs[i]);
+      s.y.push_back(ys[i]);
+    }
+    if (x_unit.empty()) x_unit = run.table.unit(x);
+    if (y_unit.empty()) y_unit = run.table.unit(y);
+    series.push_back(std::move(s));
+  }
+  o.log_x = o.log_y = true;
+  o.legend_corner = PlotOptions::Corner::BottomLeft;
+  if (o.title.empty()) o.title = "Power spectrum of the heap outline (A, B)";
+  if (o.x_label.empty()) o.x_label = with_unit("wavenumber", x_unit.empty() ? "1/l" : x_unit);
+  if (o.y_label.empty()) o.y_label = with_unit("power", y_unit);
+  return plot_xy(series, o);
+}
+
+Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t,
+                    const std::vector<std::string>& ys, PlotOptions o) {
+  static const std::map<std::string, std::string> names = {
+      {"below", "drained (below the floor)"}, {"above", "above the outlet"}};
+  std::vector<PlotSeries> series;
+  std::string t_unit;
+  for (const LabelledTable& run : runs) {
+    std::vector<std::string> labels;
+    for (const std::string& y : ys) {
+      auto it = names.find(base_name(y));
+      const std::string what = it != names.end() ? it->second : base_name(y);
+      labels.push_back(runs.size() > 1 ? (ys.size() > 1 ? run.label + ", " + what : run.label) : what);
+    }
+    for (PlotSeries& s : table_series(run.table, t, ys, labels, PlotSeries::Style::Lines))
+      series.push_back(std::move(s));
+    if (t_unit.empty()) t_unit = run.table.unit(t);
+  }
+  o.legend_corner = PlotOptions::Corner::Right;
+  if (o.title.empty()) o.title = "Outflow";
+  if (o.x_label.empty()) o.x_label = with_unit("time", t_unit.empty() ? "s" : t_unit);
+  if (o.y_label.empty()) o.y_label = "particles";
+  return plot_xy(series, o);
+}
+
+std::string k_coh_label(double k_coh) {
+  return "k_coh = " + detail::format_number(k_coh, 3) + " N/m";
+}
+
+}  // namespace polygran::vis

@@ -1,0 +1,121 @@
+// Plots of the analysis results with VTK's Charts module (vtkChartXY in a
+// vtkContextView), rendered on the same off-screen context as the scenes:
+// the paper's Figs. 3, 6, 7, 9, 10, 11 and the outflow of a run.
+//
+// Data come as CSV tables (sim/analysis writes them; a sweep table has one
+// row per run). Column names may carry their unit in brackets, e.g.
+// "k_coh[N/m]": a column is found by its full name or by the name without
+// the unit, and the unit goes into the axis label.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vis/figure.h"
+
+namespace polygran::vis {
+
+// A CSV table: one header line, then rows; comma separated, optional double
+// quotes, '#' comment lines and blank lines skipped.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+
+  // Index of a column by full name, or by name without "[unit]"; -1 if none.
+  int find(const std::string& name) const;
+  bool has(const std::string& name) const { return find(name) >= 0; }
+  // The unit in brackets of the column ("" if none). Throws like numbers().
+  std::string unit(const std::string& name) const;
+  // A column as numbers (NaN where not numeric; "nan", "inf" understood).
+  // Throws std::invalid_argument naming the available columns if absent.
+  std::vector<double> numbers(const std::string& name) const;
+  std::vector<std::string> strings(const std::string& name) const;
+};
+Table parse_csv(const std::string& text);
+Table read_csv(const std::filesystem::path& csv);  // throws std::runtime_error
+
+// One series of a plot.
+struct PlotSeries {
+  enum class Style { Points, Lines, LinesAndPoints };
+  std::string label;  // legend entry
+  std::vector<double> x, y;
+  Style style = Style::Points;
+};
+
+struct PlotOptions {
+  int width = 1200;  // px
+  int height = 900;  // px
+  int multisamples = 8;
+  // Text is font_pt points tall when printed print_width_cm wide.
+  double font_pt = 8;
+  double print_width_cm = 8.5;
+  std::string title, x_label, y_label;
+  bool log_x = false, log_y = false;  // non-positive values are left out
+  bool legend = true;                 // only with two or more series
+  enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight, Right };  // Right: centre right
+  Corner legend_corner = Corner::TopRight;
+  std::optional<std::pair<double, double>> x_range, y_range;
+  // Multipliers applied to the data (e.g. 1e-5 to plot k_coh in 1e5 N/m).
+  double x_scale = 1, y_scale = 1;
+  // Split the rows of a sweep table by this column's value (e.g. "series"
+  // = mono15 / poly15 / poly63): one plotted series per value and column.
+  std::string group_by;
+};
+
+// Any x-y plot. Series get the palette's colours and distinct markers.
+Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& options);
+
+// Series from table columns: x against each of ys (labels default to the
+// column names without unit), split by options.group_by if set; rows whose
+// x or y is not finite are skipped. Scales are applied by plot_xy.
+std::vector<PlotSeries> table_series(const Table& table, const std::string& x,
+                                     const std::vector<std::string>& ys,
+                                     const std::vector<std::string>& labels,
+                                     PlotSeries::Style style, const std::string& group_by = {});
+
+// Column names of a sweep table (one row per run).
+struct SweepColumns {
+  std::string k_coh = "k_coh";                                  // N/m
+  std::string angle_A = "angle_A";                              // deg
+  std::string angle_B = "angle_B";                              // deg
+  std::string angle_C = "angle_C";                              // deg
+  std::string contact_length = "contact_length";                // d (or m, per the unit)
+  std::string contacts_per_particle = "contacts_per_particle";  // mean count
+  std::string persistence = "persistence_C";                    // fraction or %
+};
+
+// Paper figures from a sweep table. k_coh is plotted in 10^5 N/m unless
+// options.x_scale / x_label are set; empty labels and titles get defaults.
+Figure plot_angle_of_repose_AB(const Table& sweep, const SweepColumns& columns = {},
+                               PlotOptions options = {});  // Fig. 6
+Figure plot_angle_of_repose_C(const Table& sweep, const SweepColumns& columns = {},
+                              PlotOptions options = {});  // Fig. 7
+Figure plot_contact_length(const Table& sweep, const SweepColumns& columns = {},
+                           PlotOptions options = {});  // Fig. 3
+Figure plot_contacts_per_particle(const Table& sweep, const SweepColumns& columns = {},
+                                  PlotOptions options = {});  // Fig. 9
+// Fraction still in contact, plotted in % (values <= 1 are taken as fractions).
+Figure plot_persistence(const Table& sweep, const SweepColumns& columns = {},
+                        PlotOptions options = {});  // Fig. 11
+
+// A table with the legend label of its run (e.g. "k_coh = 3.5·10⁵ N/m").
+struct LabelledTable {
+  std::string label;
+  Table table;
+};
+// Outline power spectra, log-log, one line per run (Fig. 10); columns of
+// sim/analysis's spectrum.csv by default. Wavenumber 0 is left out.
+Figure plot_spectra(const std::vector<LabelledTable>& runs, const std::string& x = "wavenumber",
+                    const std::string& y = "power_AB", PlotOptions options = {});
+// Outflow against time, one line per run and column (outflow.csv: t[s],
+// below, above).
+Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t = "t",
+                    const std::vector<std::string>& ys = {"below"}, PlotOptions options = {});
+
+// Label for a sweep's k_coh value in legends: "k_coh = 3.5·10⁵ N/m".
+std::string k_coh_label(double k_coh);
+
+}  // namespace polygran::vis
