@@ -1,4 +1,7 @@
 add_executable(polygran polygran.cpp)
+if(POLYGRAN_BUILD_VIS)
+  target_sources(polygran PRIVATE figures.cpp)
+endif()
 target_link_libraries(polygran PRIVATE polygran_sim CLI11::CLI11)
 if(POLYGRAN_BUILD_VIS)
   target_link_libraries(polygran PRIVATE polygran_vis)

@@ -7,10 +7,15 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <algorithm>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "io/checkpoint.h"
+#ifdef POLYGRAN_WITH_VIS
+#include "figures.h"
+#endif
 #include "run/analyze.h"
 #include "run/config.h"
 #include "run/runner.h"
@@ -73,6 +78,12 @@ int finish(Run& run, Run::Stop stop) {
     std::cout << "  metrics:     " << (dir / "metrics.json").string() << "\n";
     print_headline_metrics(metrics);
   }
+#ifdef POLYGRAN_WITH_VIS
+  if (run.config().boolean("output.figures")) {
+    const auto files = app::render_run_figures(dir, app::FigureRequest());
+    std::cout << "  figures:     " << (dir / "figures").string() << " (" << files.size() << " images)\n";
+  }
+#endif
   return 0;
 }
 
@@ -107,6 +118,19 @@ int main(int argc, char** argv) {
   CLI::App* analyze = app.add_subcommand("analyze", "Measure a run's final state again (metrics.json, CSV files)");
   analyze->add_option("dir", analyze_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
 
+#ifdef POLYGRAN_WITH_VIS
+  std::string render_dir;
+  app::FigureRequest request;
+  std::string what = "all";
+  CLI::App* render = app.add_subcommand("render", "Render figures of a run folder (or the plots of a sweep folder)");
+  render->add_option("dir", render_dir, "Run or sweep folder")->required()->check(CLI::ExistingDirectory);
+  render->add_option("--frame", request.frame, "Frame of series.pvd (negative: from the end; default -1, the last)");
+  render->add_option("--what", what,
+                     "Comma-separated kinds: all, layers, crater, speed, contacts, kinetic_energy, force_chains, "
+                     "clogging, outflow, animation");
+  render->add_option("--width", request.width, "Image width in pixels")->check(CLI::Range(64, 16384));
+#endif
+
   bool markdown = false;
   CLI::App* keys = app.add_subcommand("keys", "List every configuration key with its default");
   keys->add_flag("--markdown", markdown, "Print the reference as Markdown (docs/configuration.md)");
@@ -138,12 +162,41 @@ int main(int argc, char** argv) {
       const SweepResult r = run_sweep(sweep_config, sweep_sets, spec, sweep_out, parallel_runs,
                                       [](const std::string& line) { std::cout << "  " << line << std::endl; });
       std::cout << "table: " << r.table.string() << "\n";
+#ifdef POLYGRAN_WITH_VIS
+      if (!r.interrupted)
+        for (const fs::path& f : app::render_sweep_figures(sweep_out)) std::cout << "  " << f.string() << "\n";
+#endif
       if (r.interrupted) {
         std::cout << "interrupted; run the same command again to continue the sweep\n";
         return 130;
       }
       return 0;
     }
+#ifdef POLYGRAN_WITH_VIS
+    if (*render) {
+      const fs::path dir = render_dir;
+      std::vector<fs::path> files;
+      if (fs::exists(dir / "sweep.csv")) {
+        files = app::render_sweep_figures(dir);
+      } else {
+        request.what.clear();
+        std::stringstream list(what);
+        for (std::string kind; std::getline(list, kind, ',');) {
+          const auto& kinds = app::figure_kinds();
+          if (kind != "all" && std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+            std::cerr << "polygran render: unknown figure kind '" << kind << "'; expected all or one of:";
+            for (const auto& k : kinds) std::cerr << " " << k;
+            std::cerr << "\n";
+            return 2;
+          }
+          request.what.push_back(kind);
+        }
+        files = app::render_run_figures(dir, request);
+      }
+      for (const fs::path& f : files) std::cout << f.string() << "\n";
+      return 0;
+    }
+#endif
     if (*analyze) {
       const Run r = Run::resume(analyze_dir);
       const analysis::MetricList metrics = analyze_run(r);

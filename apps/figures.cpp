@@ -1,0 +1,174 @@
+#include "figures.h"
+
+#include <vtkCellData.h>
+#include <vtkIntArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "run/analyze.h"
+#include "run/runner.h"
+#include "vis/polygran_vis.h"
+
+namespace polygran::app {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& figure_kinds() {
+  static const std::vector<std::string> kinds = {"layers", "crater", "speed", "contacts", "kinetic_energy",
+                                                 "force_chains", "clogging", "outflow", "animation"};
+  return kinds;
+}
+
+namespace {
+
+bool wants(const FigureRequest& r, const std::string& kind) {
+  if (std::find(r.what.begin(), r.what.end(), kind) != r.what.end()) return true;
+  return kind != "animation" && std::find(r.what.begin(), r.what.end(), "all") != r.what.end();
+}
+
+// The crater overlay of a run's final state: regions, outline histograms
+// and the slope lines of the measured angles (paper Fig. 1).
+vis::CraterOverlay crater_overlay(const Run& run, vis::FrameData& frame) {
+  const analysis::CraterMeasurements m = measure_run_crater(run);
+  auto regions = vtkSmartPointer<vtkIntArray>::New();
+  regions->SetName("region");
+  regions->SetNumberOfValues(static_cast<vtkIdType>(m.labels.size()));
+  for (std::size_t k = 0; k < m.labels.size(); ++k) regions->SetValue(static_cast<vtkIdType>(k), m.labels[k]);
+  frame.particles->GetCellData()->AddArray(regions);
+  const auto& g = m.geometry;
+  vis::CraterOverlay o;
+  auto histogram = [&](const analysis::HeightProfile& p, const std::string& label, double base) {
+    vis::OutlineHistogram h;
+    h.label = label;
+    h.base = base;
+    for (int k = 0; k < p.size(); ++k) {
+      h.edges.push_back(p.bin_lo(k));
+      h.tops.push_back(p.filled(k) ? std::max(p.top[k], base) : base);
+    }
+    h.edges.push_back(p.x_end());
+    if (!h.tops.empty()) o.histograms.push_back(std::move(h));
+  };
+  histogram(m.profile_A, "A", g.y_floor);
+  histogram(m.profile_B, "B", g.y_floor);
+  histogram(m.profile_C, "C", g.y_collect);
+  auto slope = [&](const analysis::SlopeMeasurement& s) {
+    if (s.valid) o.slopes.push_back({s.x_wall, g.y_floor + s.base * s.tan_phi, s.x_toe, g.y_floor});
+  };
+  slope(m.slope_A);
+  slope(m.slope_B);
+  for (const analysis::FlankMeasurement* f : {&m.heap_C.left, &m.heap_C.right})
+    if (f->valid)
+      o.slopes.push_back({m.heap_C.x_peak, g.y_collect + f->base * f->tan_phi, f->x_foot, g.y_collect});
+  return o;
+}
+
+}  // namespace
+
+std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRequest& r) {
+  std::vector<fs::path> written;
+  const fs::path out = run_dir / "figures";
+  fs::create_directories(out);
+  vis::FigureOptions options;
+  options.width = r.width;
+  const std::vector<vis::SeriesEntry> series = vis::read_series(run_dir);
+  if (series.empty()) throw std::runtime_error(run_dir.string() + ": series.pvd lists no frame");
+  const int count = static_cast<int>(series.size());
+  const int index = r.frame < 0 ? count + r.frame : r.frame;
+  if (index < 0 || index >= count)
+    throw std::runtime_error(run_dir.string() + ": frame " + std::to_string(r.frame) + " does not exist; the series has " +
+                             std::to_string(count) + " frames (0.." + std::to_string(count - 1) + ", or -1 for the last)");
+  vis::FrameData frame = vis::load_frame(run_dir, index);
+  auto save = [&](const vis::Figure& f, const std::string& name) {
+    const fs::path p = out / name;
+    vis::save_png(f, p);
+    written.push_back(p);
+  };
+  const std::string suffix = index == count - 1 ? "" : "_" + std::to_string(index);
+  if (wants(r, "layers")) save(vis::render_layers(frame, options), "layers" + suffix + ".png");
+  for (const char* field : {"speed", "contacts", "kinetic_energy"}) {
+    if (!wants(r, field)) continue;
+    vis::FigureOptions o = options;
+    o.log_scale = std::string(field) == "kinetic_energy";
+    save(vis::render_field(frame, field, o), std::string(field) + suffix + ".png");
+  }
+  if (wants(r, "force_chains")) save(vis::render_force_chains(frame, options), "force_chains" + suffix + ".png");
+
+  // Figures that need the run's final state (checkpoint) or its protocol.
+  const bool final_frame = index == count - 1;
+  const bool has_checkpoint = fs::exists(run_dir / "checkpoint.pgc");
+  if (has_checkpoint && final_frame && (wants(r, "crater") || wants(r, "clogging"))) {
+    const Run run = Run::resume(run_dir);
+    if (run.crater() && run.config().text("run.scene") == "crater" && wants(r, "crater")) {
+      vis::FrameData with_regions = vis::load_frame(run_dir, index);
+      const vis::CraterOverlay overlay = crater_overlay(run, with_regions);
+      save(vis::render_crater(with_regions, overlay, options), "crater.png");
+    }
+    if (run.crater() && wants(r, "clogging")) {
+      const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
+      if (p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining) {
+        // The last frame written before cohesion was switched off, and the end.
+        int clogged = 0;
+        for (int k = 0; k < count; ++k)
+          if (series[k].time <= p.clog_detected_time()) clogged = k;
+        save(vis::render_clogging(vis::load_frame(run_dir, clogged), frame, options), "clogging.png");
+      }
+    }
+  }
+  if (wants(r, "outflow") && fs::exists(run_dir / "outflow.csv")) {
+    vis::PlotOptions o;
+    o.title = "Outflow";
+    save(vis::plot_outflow({{run_dir.filename().string(), vis::read_csv(run_dir / "outflow.csv")}}, "t",
+                           {"below", "above"}, o),
+         "outflow.png");
+  }
+  if (wants(r, "animation")) {
+    vis::AnimationOptions a;
+    a.figure = options;
+    a.figure.width = std::min(r.width, 960);
+    const auto frames = vis::render_animation(run_dir, out / "frames", a);
+    written.insert(written.end(), frames.begin(), frames.end());
+    if (vis::ffmpeg_available() && vis::encode_mp4(out / "frames", out / "run.mp4")) written.push_back(out / "run.mp4");
+  }
+  return written;
+}
+
+std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
+  std::vector<fs::path> written;
+  const fs::path out = sweep_dir / "figures";
+  fs::create_directories(out);
+  const vis::Table sweep = vis::read_csv(sweep_dir / "sweep.csv");
+  if (!sweep.has("k_coh") || !sweep.has("angle_of_repose_A")) return written;  // not a crater sweep over k_coh
+  vis::SweepColumns c;
+  c.k_coh = "k_coh";
+  c.angle_A = "angle_of_repose_A";
+  c.angle_B = "angle_of_repose_B";
+  c.angle_C = "angle_of_repose_C";
+  c.contact_length = "contact_length_mean";
+  c.contacts_per_particle = "contacts_per_particle_ABC";
+  c.persistence = "contact_persistence_C";
+  auto save = [&](const vis::Figure& f, const std::string& name) {
+    vis::save_png(f, out / name);
+    written.push_back(out / name);
+  };
+  save(vis::plot_angle_of_repose_AB(sweep, c), "fig6_angle_of_repose_AB.png");
+  save(vis::plot_angle_of_repose_C(sweep, c), "fig7_angle_of_repose_C.png");
+  save(vis::plot_contact_length(sweep, c), "fig3_contact_length.png");
+  save(vis::plot_contacts_per_particle(sweep, c), "fig9_contacts_per_particle.png");
+  save(vis::plot_persistence(sweep, c), "fig11_persistence.png");
+  std::vector<vis::LabelledTable> spectra, outflows;
+  const std::vector<std::string> runs = sweep.strings("run");
+  const std::vector<double> k = sweep.numbers("k_coh");
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const fs::path dir = sweep_dir / runs[r];
+    const std::string label = vis::k_coh_label(k[r]);
+    if (fs::exists(dir / "spectrum.csv")) spectra.push_back({label, vis::read_csv(dir / "spectrum.csv")});
+    if (fs::exists(dir / "outflow.csv")) outflows.push_back({label, vis::read_csv(dir / "outflow.csv")});
+  }
+  if (!spectra.empty()) save(vis::plot_spectra(spectra), "fig10_spectra.png");
+  if (!outflows.empty()) save(vis::plot_outflow(outflows), "outflow.png");
+  return written;
+}
+
+}  // namespace polygran::app
