@@ -52,10 +52,13 @@ CraterScene build_crater(World& world, const CraterConfig& c, SceneRng& rng) {
   CraterScene scene;
   scene.stopper = world.add_wall("stopper", rectangle(x_ol, -t, x_or, 0.0));
   world.add_wall("collecting floor", rectangle(x_cl - t, -D - t, x_cr + t, -D));
-  // Low walls at the ends of the collecting floor keep a wide heap on it.
-  const double rim = std::min(0.5 * D, 10.0 * d);
-  world.add_wall("collecting left rim", rectangle(x_cl - t, -D, x_cl, -D + rim));
-  world.add_wall("collecting right rim", rectangle(x_cr, -D, x_cr + t, -D + rim));
+  // A closed container around everything: particles set free when cohesion
+  // is switched off (the unclogging test) release the elastic energy of their
+  // cohesive contacts and may jump; none can leave the scene.
+  const double lid = wall_top + 2.0 * d;
+  world.add_wall("enclosure left", rectangle(x_cl - t, -D, x_cl, lid));
+  world.add_wall("enclosure right", rectangle(x_cr, -D, x_cr + t, lid));
+  world.add_wall("enclosure top", rectangle(x_cl - t, lid, x_cr + t, lid + t));
 
   const double pitch = 2.1 * max_radius(c.particles);
   FillRegion region{0.0, W, 0.0, static_cast<int>(std::floor(c.fill_height * d / pitch)),

@@ -48,9 +48,11 @@ CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
   scene.stopper = world.add_wall("stopper", rectangle(-0.5 * w, -t, 0.5 * w, 0.0));
   const double half_collect = std::max(right_top.x(), 10.0 * w);
   world.add_wall("collecting floor", rectangle(-half_collect - t, -D - t, half_collect + t, -D));
-  const double rim = std::min(0.5 * D, 10.0 * d);
-  world.add_wall("collecting left rim", rectangle(-half_collect - t, -D, -half_collect, -D + rim));
-  world.add_wall("collecting right rim", rectangle(half_collect, -D, half_collect + t, -D + rim));
+  // A closed container (see scenes/crater.h): nothing can leave the scene.
+  const double lid = top + 2.0 * d;
+  world.add_wall("enclosure left", rectangle(-half_collect - t, -D, -half_collect, lid));
+  world.add_wall("enclosure right", rectangle(half_collect, -D, half_collect + t, lid));
+  world.add_wall("enclosure top", rectangle(-half_collect - t, lid, half_collect + t, lid + t));
 
   const double pitch = 2.1 * max_radius(c.particles);
   FillRegion region{-0.5 * w, 0.5 * w, 0.0, static_cast<int>(std::floor(c.fill_height * d / pitch)),
