@@ -9,6 +9,7 @@ add_library(polygran_sim STATIC
   scenes/filling.cpp
   scenes/crater.cpp
   scenes/draining.cpp
+  scenes/hopper.cpp
   run/config.cpp
   run/experiment.cpp
   run/runner.cpp
