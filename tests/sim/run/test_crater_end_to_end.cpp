@@ -4,6 +4,8 @@
 // k_coh is set to zero (paper Section 5, Fig. 8).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "run/analyze.h"
@@ -37,7 +39,8 @@ CraterOutcome run_crater(const std::string& name, const std::vector<std::string>
                                    "protocol.static_hold=0.03"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   const Config c = parse_config("", name, sets);
-  const fs::path dir = fs::temp_directory_path() / ("polygran_e2e_" + name);
+  // One folder per process: ctest runs the tests of this file side by side.
+  const fs::path dir = fs::temp_directory_path() / ("polygran_e2e_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   Run run = Run::start(c, dir);
   EXPECT_EQ(run.advance(), Run::Stop::finished);
