@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace polygran {
 
@@ -20,67 +21,208 @@ void polar_angles(const Vec2* corners, int n, const Vec2& centre, double* angles
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// A contiguous run of a polygon's edges: edges first, first+1, ..., first+count-1
-// (modulo n); the corners first .. first+count belong to it.
+// The bounding radius enlarged by the rounding of the world corners
+// (position + R * body is rounded at the scale of the position), so that every
+// corner is inside its padded disk.
+inline double padded_radius(const PolygonView& p) {
+  return p.radius * (1.0 + 1e-9) + 8.0 * kEps * (std::abs(p.centre.x()) + std::abs(p.centre.y()));
+}
+
+// A contiguous run of a polygon's edges: edges first, first+1, ...,
+// first+count-1 (modulo n); the corners first .. first+count belong to it.
+// `full` means all n edges (count == n, first == 0).
 struct EdgeWindow {
   int first = 0;
   int count = 0;
+  bool full = false;
 };
 
-// The edges of `p` that can touch the disk (c, r). Every point of p inside
-// that disk has a polar angle (about p.centre) within the cone the disk
-// subtends; the corners of a convex polygon are ordered by polar angle about
-// an interior point, so the edges spanning that cone form one window, found by
-// binary search in the polar-angle table.
-EdgeWindow facing_edges(const PolygonView& p, const Vec2& c, double r) {
-  const Vec2 d = c - p.centre;
-  const double dist = d.norm();
-  if (dist <= r) return {0, p.n};  // the disk covers p's centre: all edges
-  const double half_cone = std::asin(r / dist);
-  const double a0 = p.polar_angle[0];
-  const double* begin = p.polar_angle;
-  const double* end = p.polar_angle + p.n;
-  double lo = std::atan2(d.y(), d.x()) - p.rotation - half_cone;
-  lo = a0 + std::fmod(std::fmod(lo - a0, kTwoPi) + kTwoPi, kTwoPi);  // into [a0, a0 + 2pi)
-  const double hi = lo + 2.0 * half_cone;
-  // Last corner at or before lo: the edge leaving it enters the cone.
-  const int first = static_cast<int>(std::upper_bound(begin, end, lo) - begin) - 1;
-  // First corner at or after hi, counted past n when the cone wraps.
-  const int last = hi < a0 + kTwoPi
-                       ? static_cast<int>(std::lower_bound(begin, end, hi) - begin)
-                       : p.n + static_cast<int>(std::lower_bound(begin, end, hi - kTwoPi) - begin);
-  return {first, std::min(last - first, p.n)};
+// A rough atan2 (error below 0.004 rad), only to guess where a binary search
+// should start: every decision below is then made exactly.
+inline double rough_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double mx = std::max(ax, ay);
+  if (mx == 0.0) return 0.0;
+  const double z = std::min(ax, ay) / mx;
+  double a = z * (0.25 * M_PI + 0.273 * (1.0 - z));
+  if (ay > ax) a = 0.5 * M_PI - a;
+  if (x < 0.0) a = M_PI - a;
+  return y < 0.0 ? -a : a;
 }
 
-inline int wrap(int k, int n) { return k >= n ? k - n : k; }
+// The edges of p that can meet the lens D_p ∩ D_o of p's (padded) bounding
+// disk and the other polygon's, whose centre lies at distance `dist` in the
+// direction of the unit vector `u` from p's centre. The overlap lies in the
+// lens, the lens in the cone it subtends at p's centre; the corners of a
+// convex polygon are ordered by polar angle about an interior point, so the
+// edges spanning that cone form one window: the polar-angle table locates its
+// first corner in O(log n), a scan its last.
+//
+// The cone's half-angle a: if the tangent point of the other circle seen from
+// p's centre lies inside D_p, the lens reaches it (sin a = ro / dist); else the
+// lens is widest, as seen from p's centre, at the intersection points of the
+// two circles (law of cosines). For a shallow contact this is a sliver of
+// ~sqrt(depth / r) radians instead of the ~60 degrees of the whole other disk.
+//
+// No exact trigonometry: the cone's edges are the rotations of u by -a and +a,
+// built from cos a and sin a, and every decision is a cross product of the
+// world corners; the table (searched with a rough angle) only says where to
+// look, so the window is exact even if the table were stale.
+EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double dist, double rp, double ro) {
+  const int n = p.n;
+  if (dist <= ro) return {0, n, true};  // p's centre is in the lens: all edges
+  double c, s;
+  if (dist * dist - ro * ro <= rp * rp) {
+    s = ro / dist;
+    c = std::sqrt((1.0 - s) * (1.0 + s));
+  } else {
+    // 1 -+ cos a as products of differences, free of cancellation.
+    const double two = 2.0 * dist * rp;
+    const double one_minus = (ro - dist + rp) * (ro + dist - rp) / two;
+    const double one_plus = (dist + rp - ro) * (dist + rp + ro) / two;
+    c = 1.0 - one_minus;
+    s = std::sqrt(std::max(0.0, one_minus * one_plus));
+  }
+  // Widen by 1e-9 rad against rounding (first-order rotation of (c, s)).
+  constexpr double kPad = 1e-9;
+  const double cw = c - kPad * s, sw = s + kPad * c;
+  if (!(cw > 1e-6)) return {0, n, true};  // a cone of half the plane or more
+  const Vec2 lo(cw * u.x() + sw * u.y(), cw * u.y() - sw * u.x());  // u turned by -a
+  const Vec2 hi(cw * u.x() - sw * u.y(), cw * u.y() + sw * u.x());  // u turned by +a
+  const Vec2& centre = p.centre;
+  const Vec2* corner = p.corners;
+  // Angles counted counter-clockwise from corner 0's direction v0, in
+  // [0, 2 pi): corner k comes no later than lo if it lies in an earlier
+  // half-turn, or in the same one and turning from it to lo is counter-clockwise.
+  const Vec2 v0 = corner[0] - centre;
+  auto second_half = [&](const Vec2& v) {
+    const double x = cross(v0, v);
+    return x < 0.0 || (x == 0.0 && v0.dot(v) < 0.0);
+  };
+  const bool lo_second = second_half(lo);
+  auto not_after_lo = [&](int k) {
+    const Vec2 v = corner[k] - centre;
+    const bool h = second_half(v);
+    return h != lo_second ? !h : cross(v, lo) >= 0.0;
+  };
+  // Last corner at or before lo (corner 0, at angle 0, always is): guessed
+  // from the table, then settled exactly.
+  const double* table = p.polar_angle;
+  int first = 0;
+  double a = rough_atan2(lo.y(), lo.x()) - p.rotation - (table != nullptr ? table[0] : 0.0);
+  if (table != nullptr && std::abs(a) < 1e15) {
+    // Into [0, 2 pi) (truncation is cheaper than floor; the hint needs no care).
+    a -= kTwoPi * static_cast<double>(static_cast<long long>(a / kTwoPi));
+    if (a < 0.0) a += kTwoPi;
+    first = std::max(0, static_cast<int>(std::upper_bound(table, table + n, table[0] + a) - table) - 1);
+  }
+  while (first > 0 && !not_after_lo(first)) --first;
+  while (first + 1 < n && not_after_lo(first + 1)) ++first;
+  // First corner at or after hi: the corners after `first` strictly inside
+  // the cone (between lo and hi, less than half a turn apart) are skipped.
+  int last = first + 1;
+  for (int k = last < n ? last : 0; last < first + n; ++last) {
+    const Vec2 v = corner[k] - centre;
+    if (!(cross(lo, v) > 0.0 && cross(v, hi) > 0.0)) break;
+    if (++k == n) k = 0;
+  }
+  if (last - first >= n) return {0, n, true};
+  return {first, last - first, false};
+}
 
-// True if x is inside or on the boundary of the half-planes of p's edges in w.
-// By convexity this equals "x in p" for any x in the other polygon's disk,
-// provided the two polygons intersect (see overlap() below).
-bool inside_window(const PolygonView& p, const EdgeWindow& w, const Vec2& x) {
-  for (int e = 0; e < w.count; ++e) {
-    const int k = wrap(w.first + e, p.n);
+// The window's corners relative to `origin` (local coordinates keep the
+// rounding at the scale of the contact, not of the world position):
+// out[0 .. count], with out[n] = out[0] for a full window.
+inline void load_corners(const PolygonView& p, const EdgeWindow& w, const Vec2& origin, Vec2* out) {
+  int k = w.first;
+  for (int e = 0; e <= w.count; ++e) {
+    out[e] = p.corners[k] - origin;
+    if (++k == p.n) k = 0;
+  }
+}
+
+// Edges (window-local indices, < kMaxCorners) a point of the overlap lies on,
+// for one polygon, as a bit set. Trivial (no member initialisers) so that the
+// point buffers below cost nothing to create: start from EdgeSet::none().
+struct EdgeSet {
+  static_assert(kMaxCorners <= 128, "EdgeSet holds 128 edges");
+  std::uint64_t lo, hi;
+  static EdgeSet none() { return {0, 0}; }
+  void add(int e) {
+    if (e < 0) return;
+    if (e < 64) lo |= std::uint64_t{1} << e;
+    else hi |= std::uint64_t{1} << (e - 64);
+  }
+  bool shares(const EdgeSet& o) const { return ((lo & o.lo) | (hi & o.hi)) != 0; }
+  EdgeSet operator|(const EdgeSet& o) const { return {lo | o.lo, hi | o.hi}; }
+};
+
+// Window-local edge before / after local corner c (-1 outside the window).
+inline int edge_before(const EdgeWindow& w, int c) { return c > 0 ? c - 1 : (w.full ? w.count - 1 : -1); }
+inline int edge_after(const EdgeWindow& w, int c) {
+  return c < w.count ? c : (w.full ? c - w.count : -1);
+}
+
+// A point of the overlap polygon with the edges it lies on: by construction
+// or by an exact zero side test (on_*), and within the tolerance (near_*).
+struct Point {
+  Vec2 x;  // local coordinates
+  EdgeSet on_i, on_j, near_i, near_j;
+};
+
+// A monotone stand-in for atan2(y, x) on (-pi, pi]: values in (-2, 2].
+inline double pseudo_angle(const Vec2& v) {
+  const double s = std::abs(v.x()) + std::abs(v.y());
+  if (s == 0.0) return 0.0;
+  const double a = v.y() / s;
+  return v.x() >= 0.0 ? a : (v.y() >= 0.0 ? 2.0 - a : -2.0 - a);
+}
+
+// True if x (world frame) is inside or on p (every edge, used only when the
+// outlines do not cross).
+bool inside_all(const PolygonView& p, const Vec2& x) {
+  for (int k = 0; k < p.n; ++k) {
     const Vec2& a = p.corners[k];
-    const Vec2& b = p.corners[wrap(k + 1, p.n)];
+    const Vec2& b = p.corners[k + 1 == p.n ? 0 : k + 1];
     if (cross(b - a, x - a) < 0.0) return false;
   }
   return true;
 }
 
-bool inside_all(const PolygonView& p, const Vec2& x) { return inside_window(p, {0, p.n}, x); }
-
-// Distance from x to the nearest edge of p in window w.
-double distance_to_outline(const PolygonView& p, const EdgeWindow& w, const Vec2& x) {
+// Distance from x to the nearest edge of the window corners c[0 .. count].
+double distance_to_chain(const Vec2* c, int count, const Vec2& x) {
   double best = INFINITY;
-  for (int e = 0; e < w.count; ++e) {
-    const int k = wrap(w.first + e, p.n);
-    const Vec2& a = p.corners[k];
-    const Vec2 ab = p.corners[wrap(k + 1, p.n)] - a;
-    const double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (a + t * ab - x).norm());
+  for (int e = 0; e < count; ++e) {
+    const Vec2 ab = c[e + 1] - c[e];
+    const double t = std::clamp((x - c[e]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (c[e] + t * ab - x).squaredNorm());
   }
-  return best;
+  return std::sqrt(best);
+}
+
+// True if every corner of `inner` is inside `outer` or within tol of its
+// outline (world frame; only on the rare degenerate path).
+bool inside_within(const PolygonView& outer, const PolygonView& inner, double tol) {
+  for (int c = 0; c < inner.n; ++c)
+    for (int k = 0; k < outer.n; ++k) {
+      const Vec2& a = outer.corners[k];
+      const Vec2 ab = outer.corners[k + 1 == outer.n ? 0 : k + 1] - a;
+      if (cross(ab, inner.corners[c] - a) < -tol * ab.norm()) return false;
+    }
+  return true;
+}
+
+// Lexicographic order of two polygons' corner lists (the tie-break of the
+// normal when nothing else distinguishes i from j).
+bool precedes(const PolygonView& a, const PolygonView& b) {
+  if (a.n != b.n) return a.n < b.n;
+  for (int k = 0; k < a.n; ++k) {
+    if (a.corners[k].x() != b.corners[k].x()) return a.corners[k].x() < b.corners[k].x();
+    if (a.corners[k].y() != b.corners[k].y()) return a.corners[k].y() < b.corners[k].y();
+  }
+  return false;
 }
 
 enum class Side : unsigned char { i, j, both };
@@ -98,80 +240,193 @@ constexpr int kMaxOverlapPoints = 4 * kMaxCorners;
 
 }  // namespace
 
+// The steps: (1) bounding circles apart -> separate; (2) the edge windows
+// facing the lens of the two circles; (3) the window corners in a local frame
+// at the lens (rounding at the contact's scale, not the world position's);
+// (4) crossings of window edges, decided by side tests that also say which
+// corners of j are inside i; (5) corners inside the other polygon; (6) the
+// points ordered by a pseudo-angle about their mean; (7) area and centroid;
+// (8) each edge of the overlap assigned to i's outline, j's or both, from the
+// edges its end points were built on, and the walk that finds the crossing
+// points; (9) the contact line by overlap.h's rule. No allocation, no call
+// of a trigonometric function.
 Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   Overlap out;
-  const EdgeWindow wi = facing_edges(pi, pj.centre, pj.radius);
-  const EdgeWindow wj = facing_edges(pj, pi.centre, pi.radius);
+  const Vec2 d = pj.centre - pi.centre;
+  const double dist2 = d.squaredNorm();
+  const double ri = padded_radius(pi), rj = padded_radius(pj);
+  if (!(dist2 < (ri + rj) * (ri + rj))) return out;  // bounding circles apart
+  const double dist = std::sqrt(dist2);
+  const Vec2 u = dist > 0.0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
+  const EdgeWindow wi = lens_window(pi, u, dist, ri, rj);
+  const EdgeWindow wj = lens_window(pj, -u, dist, rj, ri);
+  const int ki = wi.count, kj = wj.count;
 
-  std::array<Vec2, kMaxOverlapPoints> pts;
+  // Local frame: the origin is the middle of the lens on the line of centres.
+  const Vec2 origin = dist > 0.0 ? Vec2(pi.centre + (0.5 * (ri - rj + dist) / dist) * d) : pi.centre;
+  std::array<Vec2, kMaxCorners + 1> P, Q;  // window corners of i and j, local
+  load_corners(pi, wi, origin, P.data());
+  load_corners(pj, wj, origin, Q.data());
+  const Vec2 ci = pi.centre - origin, cj = pj.centre - origin;
+  const int corners_i = wi.full ? ki : ki + 1;  // distinct corners in the window
+  const int corners_j = wj.full ? kj : kj + 1;
+
+  // Points within `tol` of an edge count as lying on it (a corner on the
+  // other's edge, collinear edges): well above the rounding of the crossing
+  // computations (~eps r), far below any physical overlap. An overlap thinner
+  // than tol, whose sides the tolerance cannot tell apart, is classified again
+  // without it (see the walk below).
+  const double scale = pi.radius + pj.radius;
+  const double tol = 1e-11 * scale;
+  const double tol2 = tol * tol;
+
+  // Edge vectors and the squared on-edge thresholds tol^2 |edge|^2.
+  std::array<Vec2, kMaxCorners> E, F;
+  std::array<double, kMaxCorners> tol_e, tol_f;
+  for (int e = 0; e < ki; ++e) {
+    E[e] = P[e + 1] - P[e];
+    tol_e[e] = tol2 * E[e].squaredNorm();
+  }
+  for (int f = 0; f < kj; ++f) {
+    F[f] = Q[f + 1] - Q[f];
+    tol_f[f] = tol2 * F[f].squaredNorm();
+  }
+
+  std::array<Point, kMaxOverlapPoints> pts;
   int count = 0;
 
-  // Crossings of the outlines. Every crossing lies in both polygons, hence in
-  // both bounding disks, hence on edges of both windows.
+  // Crossings of the outlines. Every crossing lies in the lens, hence on edges
+  // of both windows. s is the side of j's corner f with respect to i's edge e
+  // (cross product, > 0 on the inner side); min_s[f] its minimum over the
+  // window decides below whether the corner is inside i, and on_i_of_q[f]
+  // collects the edges of i it lies on (within tol). The same numbers decide
+  // the crossings, so the two decisions cannot contradict each other.
+  std::array<double, kMaxCorners + 1> min_s;
+  std::array<EdgeSet, kMaxCorners + 1> on_i_of_q, near_i_of_q;
+  for (int f = 0; f <= kj; ++f) {
+    min_s[f] = INFINITY;
+    on_i_of_q[f] = near_i_of_q[f] = EdgeSet::none();
+  }
+  auto side_of_q = [&](int f, int e, double sv) {
+    min_s[f] = std::min(min_s[f], sv);
+    if (sv == 0.0) on_i_of_q[f].add(e);
+    else if (sv * sv <= tol_e[e]) near_i_of_q[f].add(e);
+  };
   int crossings = 0;
-  for (int ei = 0; ei < wi.count; ++ei) {
-    const int a = wrap(wi.first + ei, pi.n);
-    const Vec2& p = pi.corners[a];
-    const Vec2 r = pi.corners[wrap(a + 1, pi.n)] - p;
-    for (int ej = 0; ej < wj.count; ++ej) {
-      const int b = wrap(wj.first + ej, pj.n);
-      const Vec2& q = pj.corners[b];
-      const Vec2 s = pj.corners[wrap(b + 1, pj.n)] - q;
-      const double denom = cross(r, s);
-      if (denom == 0.0) continue;  // parallel: shared segments appear as corners inside
-      const Vec2 qp = q - p;
-      const double t = cross(qp, s) / denom;
-      const double u = cross(qp, r) / denom;
-      if (t < 0.0 || t > 1.0 || u < 0.0 || u > 1.0) continue;
-      pts[count++] = p + t * r;
-      ++crossings;
+  for (int e = 0; e < ki; ++e) {
+    const Vec2 a = P[e];
+    const Vec2 Ee = E[e];
+    double s0 = cross(Ee, Q[0] - a);
+    side_of_q(0, e, s0);
+    for (int f = 0; f < kj; ++f) {
+      const double s1 = cross(Ee, Q[f + 1] - a);
+      side_of_q(f + 1, e, s1);
+      // j's edge f reaches the line of i's edge e unless both ends are
+      // strictly on one side (or both on the line: collinear, no crossing).
+      const bool apart = (s0 > 0.0) == (s1 > 0.0) && (s0 < 0.0) == (s1 < 0.0);
+      if (!apart) {
+        const double p0 = cross(F[f], a - Q[f]), p1 = cross(F[f], P[e + 1] - Q[f]);
+        if (!((p0 > 0.0 && p1 > 0.0) || (p0 < 0.0 && p1 < 0.0) || p0 == p1)) {
+          const double t = p0 / (p0 - p1);  // along i's edge e
+          const double u = s0 / (s0 - s1);  // along j's edge f
+          Point& x = pts[count++];
+          x.x = a + t * Ee;
+          x.on_i = x.on_j = x.near_i = x.near_j = EdgeSet::none();
+          x.on_i.add(e);
+          x.on_j.add(f);
+          // A crossing at (or within tol of) a corner also lies on the next edge.
+          const double e2 = E[e].squaredNorm(), f2 = F[f].squaredNorm();
+          (t == 0.0 ? x.on_i : x.near_i).add(t * t * e2 <= tol2 ? edge_before(wi, e) : -1);
+          (t == 1.0 ? x.on_i : x.near_i).add((1.0 - t) * (1.0 - t) * e2 <= tol2 ? edge_after(wi, e + 1) : -1);
+          (u == 0.0 ? x.on_j : x.near_j).add(u * u * f2 <= tol2 ? edge_before(wj, f) : -1);
+          (u == 1.0 ? x.on_j : x.near_j).add((1.0 - u) * (1.0 - u) * f2 <= tol2 ? edge_after(wj, f + 1) : -1);
+          ++crossings;
+        }
+      }
+      s0 = s1;
     }
   }
 
-  const double centre_distance = (pj.centre - pi.centre).norm();
   if (crossings == 0) {
     // No crossing: disjoint, or one polygon inside the other. Containment
     // needs the inner centre inside the outer bounding circle.
-    if (centre_distance < std::max(pi.radius, pj.radius) &&
+    if (dist < std::max(pi.radius, pj.radius) &&
         (inside_all(pj, pi.corners[0]) || inside_all(pi, pj.corners[0])))
       out.status = OverlapStatus::contained;
     return out;
   }
 
-  // The polygons intersect, so an edge of j outside window wj cannot cut
-  // polygon i (its segment lies outside i's disk) and its half-plane contains
-  // the whole overlap: testing the window's half-planes is testing "in j".
-  for (int e = 0; e <= wi.count && e < pi.n; ++e) {
-    const Vec2& x = pi.corners[wrap(wi.first + e, pi.n)];
-    if (inside_window(pj, wj, x)) pts[count++] = x;
+  // Corners inside the other polygon. The outlines cross, so a corner x of i
+  // on the inner side of every edge of j's window is in j: were it outside,
+  // the segment from x to an interior point of the overlap (inside i) would
+  // leave j at a point of the overlap, hence of the lens, hence on an edge of
+  // the window, and x would lie outside that edge's half-plane. Likewise for
+  // j's corners against i's window (min_s). The disk tests only reject far
+  // corners quickly.
+  for (int c = 0; c < corners_i; ++c) {
+    const Vec2& x = P[c];
+    if ((x - cj).squaredNorm() > rj * rj) continue;
+    EdgeSet on_j = EdgeSet::none(), near_j = EdgeSet::none();
+    bool inside = true;
+    for (int f = 0; f < kj; ++f) {
+      const double sv = cross(F[f], x - Q[f]);
+      if (sv < 0.0) {
+        inside = false;
+        break;
+      }
+      if (sv == 0.0) on_j.add(f);
+      else if (sv * sv <= tol_f[f]) near_j.add(f);
+    }
+    if (!inside) continue;
+    Point& p = pts[count++];
+    p.x = x;
+    p.on_i = p.near_i = EdgeSet::none();
+    p.on_i.add(edge_before(wi, c));
+    p.on_i.add(edge_after(wi, c));
+    p.on_j = on_j;
+    p.near_j = near_j;
   }
-  for (int e = 0; e <= wj.count && e < pj.n; ++e) {
-    const Vec2& x = pj.corners[wrap(wj.first + e, pj.n)];
-    if (inside_window(pi, wi, x)) pts[count++] = x;
+  for (int c = 0; c < corners_j; ++c) {
+    const Vec2& x = Q[c];
+    if (min_s[c] < 0.0 || (x - ci).squaredNorm() > ri * ri) continue;
+    Point& p = pts[count++];
+    p.x = x;
+    p.on_i = on_i_of_q[c];
+    p.near_i = near_i_of_q[c];
+    p.on_j = p.near_j = EdgeSet::none();
+    p.on_j.add(edge_before(wj, c));
+    p.on_j.add(edge_after(wj, c));
   }
 
   // The overlap polygon is convex: order its points by angle about their mean.
   Vec2 mean = Vec2::Zero();
-  for (int k = 0; k < count; ++k) mean += pts[k];
+  for (int k = 0; k < count; ++k) mean += pts[k].x;
   mean /= count;
-  std::array<double, kMaxOverlapPoints> angle;
+  std::array<double, kMaxOverlapPoints> key;
   std::array<int, kMaxOverlapPoints> order;
   for (int k = 0; k < count; ++k) {
-    const Vec2 d = pts[k] - mean;
-    angle[k] = std::atan2(d.y(), d.x());
+    key[k] = pseudo_angle(pts[k].x - mean);
     order[k] = k;
   }
-  std::sort(order.begin(), order.begin() + count,
-            [&](int a, int b) { return angle[a] < angle[b]; });
-  std::array<Vec2, kMaxOverlapPoints> o;  // overlap polygon, counter-clockwise
-  for (int k = 0; k < count; ++k) o[k] = pts[order[k]];
+  if (count <= 24) {  // insertion sort: the usual handful of points
+    for (int k = 1; k < count; ++k) {
+      const int v = order[k];
+      int m = k;
+      for (; m > 0 && key[order[m - 1]] > key[v]; --m) order[m] = order[m - 1];
+      order[m] = v;
+    }
+  } else {
+    std::sort(order.begin(), order.begin() + count, [&](int a, int b) { return key[a] < key[b]; });
+  }
+  std::array<Vec2, kMaxOverlapPoints> o;  // overlap polygon, counter-clockwise, local
+  for (int k = 0; k < count; ++k) o[k] = pts[order[k]].x;
 
   // Area and centroid (shoelace about the mean, for accuracy).
   double twice_area = 0.0;
   Vec2 moment = Vec2::Zero();
   for (int k = 0; k < count; ++k) {
     const Vec2 a = o[k] - mean;
-    const Vec2 b = o[(k + 1) % count] - mean;
+    const Vec2 b = o[k + 1 == count ? 0 : k + 1] - mean;
     const double c = cross(a, b);
     twice_area += c;
     moment += c * (a + b);
@@ -179,80 +434,101 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   const double area = 0.5 * twice_area;
   // Below this the polygons only touch (a corner on an edge, collinear edges):
   // the area is rounding noise of the shoelace sum, not an overlap.
-  const double scale = pi.radius + pj.radius;
   if (!(area > 1e-15 * scale * scale)) return out;
   out.overlap_area = area;
-  out.overlap_centroid = mean + moment / (6.0 * area);
+  out.overlap_centroid = origin + mean + moment / (6.0 * area);
 
   // Which outline each edge of O lies on; shared where both do (collinear).
-  const double tol = 1e-11 * scale;
-  std::array<Side, kMaxOverlapPoints> side;
-  std::array<double, kMaxOverlapPoints> length;
-  for (int k = 0; k < count; ++k) {
-    const Vec2& a = o[k];
-    const Vec2& b = o[(k + 1) % count];
-    const Vec2 mid = 0.5 * (a + b);
-    const bool on_i = distance_to_outline(pi, wi, mid) <= tol;
-    const bool on_j = distance_to_outline(pj, wj, mid) <= tol;
-    assert(on_i || on_j);
-    side[k] = on_i && !on_j ? Side::i : (on_j && !on_i ? Side::j : Side::both);
-    length[k] = (b - a).norm();
-  }
-
-  // Walk the boundary from an edge that lies on one outline only; every
+  // Two consecutive points lie on a common edge of i exactly when the edge of
+  // O between them does (both are on the line of that edge, which bounds i).
+  // Should rounding have ordered two nearly coincident points the wrong way,
+  // the edge between them is classified by its distance to the outlines.
+  // Then walk the boundary from an edge that lies on one outline only; every
   // switch between outlines is a crossing point, placed at the middle of any
-  // shared stretch between the two chains.
-  int start = -1;
-  for (int k = 0; k < count; ++k)
-    if (side[k] != Side::both) { start = k; break; }
-  if (start < 0) {
-    // Every edge lies on both outlines: either a sliver thinner than the
-    // tolerance between two coincident edges (the polygons only touch), or
-    // two identical polygons (one inside the other).
-    double perimeter = 0.0;
-    for (int k = 0; k < count; ++k) perimeter += length[k];
-    const bool sliver = area <= 2.0 * tol * perimeter;
-    out = Overlap();
-    out.status = sliver ? OverlapStatus::separate : OverlapStatus::contained;
-    return out;
-  }
+  // shared stretch between the two chains. `tolerant`: points within tol of
+  // an edge count as on it (the convention for collinear edges); otherwise
+  // only the exact provenance counts. Returns the number of crossings, or -1
+  // if every edge is shared.
+  std::array<Side, kMaxOverlapPoints> side;
   constexpr int kMaxCrossings = 2 * kMaxCorners;
   std::array<BoundaryPosition, kMaxCrossings> cross_at;
   std::array<Side, kMaxCrossings> chain_before;  // outline of the chain ending at the crossing
-  int ncross = 0;
-  Side current = side[start];
-  int shared_first = -1;  // first edge of the current shared stretch
-  double shared_length = 0.0;
-  for (int step = 1; step <= count; ++step) {
-    const int k = (start + step) % count;
-    if (side[k] == Side::both) {
-      if (shared_first < 0) shared_first = k;
-      shared_length += length[k];
-      continue;
-    }
-    if (side[k] != current) {
-      BoundaryPosition pos{k, 0.0};
-      if (shared_first >= 0) {  // the middle of the shared stretch
-        double remaining = 0.5 * shared_length;
-        int e = shared_first;
-        while (remaining > length[e] && e != k) {
-          remaining -= length[e];
-          e = (e + 1) % count;
-        }
-        pos = {e, length[e] > 0.0 ? remaining / length[e] : 0.0};
+  auto length = [&](int k) { return (o[k + 1 == count ? 0 : k + 1] - o[k]).norm(); };
+  auto classify_and_walk = [&](bool tolerant) {
+    for (int k = 0; k < count; ++k) {
+      const Point& a = pts[order[k]];
+      const Point& b = pts[order[k + 1 == count ? 0 : k + 1]];
+      bool on_i, on_j;
+      if (tolerant) {
+        on_i = (a.on_i | a.near_i).shares(b.on_i | b.near_i);
+        on_j = (a.on_j | a.near_j).shares(b.on_j | b.near_j);
+      } else {
+        on_i = a.on_i.shares(b.on_i);
+        on_j = a.on_j.shares(b.on_j);
       }
-      cross_at[ncross] = pos;
-      chain_before[ncross] = current;
-      ++ncross;
-      current = side[k];
+      if (!on_i && !on_j) {
+        const Vec2 mid = 0.5 * (a.x + b.x);
+        const double di = distance_to_chain(P.data(), ki, mid), dj = distance_to_chain(Q.data(), kj, mid);
+        on_i = (tolerant && di <= tol) || di <= dj;
+        on_j = (tolerant && dj <= tol) || dj <= di;
+      }
+      side[k] = on_i && !on_j ? Side::i : (on_j && !on_i ? Side::j : Side::both);
     }
-    shared_first = -1;
-    shared_length = 0.0;
-  }
-  if (ncross < 2) {  // O's outline is one polygon's own: it lies inside the other
-    out = Overlap();
-    out.status = OverlapStatus::contained;
-    return out;
+    int start = -1;
+    for (int k = 0; k < count; ++k)
+      if (side[k] != Side::both) {
+        start = k;
+        break;
+      }
+    if (start < 0) return -1;
+    int n = 0;
+    Side current = side[start];
+    int shared_first = -1;  // first edge of the current shared stretch
+    double shared_length = 0.0;
+    for (int step = 1, k = start; step <= count; ++step) {
+      if (++k == count) k = 0;
+      if (side[k] == Side::both) {
+        if (shared_first < 0) shared_first = k;
+        shared_length += length(k);
+        continue;
+      }
+      if (side[k] != current) {
+        BoundaryPosition pos{k, 0.0};
+        if (shared_first >= 0) {  // the middle of the shared stretch
+          double remaining = 0.5 * shared_length;
+          int e = shared_first;
+          double le = length(e);
+          while (remaining > le && e != k) {
+            remaining -= le;
+            if (++e == count) e = 0;
+            le = length(e);
+          }
+          pos = {e, le > 0.0 ? remaining / le : 0.0};
+        }
+        cross_at[n] = pos;
+        chain_before[n] = current;
+        ++n;
+        current = side[k];
+      }
+      shared_first = -1;
+      shared_length = 0.0;
+    }
+    return n;
+  };
+  int ncross = classify_and_walk(true);
+  if (ncross < 2) {
+    // No switch between outlines: O's outline is one polygon's own, so that
+    // polygon lies inside the other (or they coincide) ... unless the overlap
+    // is a sliver thinner than tol, whose two sides the tolerance cannot tell
+    // apart. Containment is checked directly; a sliver is classified again by
+    // the exact provenance alone.
+    if (inside_within(pj, pi, tol) || inside_within(pi, pj, tol)) {
+      out = Overlap();
+      out.status = OverlapStatus::contained;
+      return out;
+    }
+    ncross = classify_and_walk(false);
+    if (ncross < 2) return Overlap();  // nothing left to tell the outlines apart: touching
   }
   // The walk ends on the starting edge, so the crossings come in order and
   // the chain before crossing 0 is the last chain walked.
@@ -261,6 +537,30 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
     const Vec2& b = o[(p.edge + 1) % count];
     return Vec2(a + p.fraction * (b - a));
   };
+  out.status = OverlapStatus::overlapping;
+  out.crossing_count = ncross;
+  // The direction between the centres, or for coincident centres a fixed
+  // axis whose sign is antisymmetric in i and j.
+  auto fallback_normal = [&]() {
+    return dist > 0.0 ? Vec2(d / dist) : Vec2(precedes(pi, pj) ? 1.0 : -1.0, 0.0);
+  };
+
+  if (ncross == 2) {
+    // The two chords coincide: the contact line is S1 S2 itself, its normal
+    // the chord's, turned towards j (the chain of i ends at crossing 1 or 0).
+    const Vec2 c0 = point_at(cross_at[0]), c1 = point_at(cross_at[1]);
+    const Vec2 t = c1 - c0;
+    const double chord = t.norm();
+    const bool i_chain_first = chain_before[1] == Side::i;  // chain c0 -> c1 runs along i
+    out.contact_length = chord;
+    out.contact_point = origin + 0.5 * (c0 + c1);
+    out.normal = chord > 0.0 ? Vec2((i_chain_first ? Vec2(t.y(), -t.x()) : Vec2(-t.y(), t.x())) / chord)
+                             : fallback_normal();
+    // s2 - s1 = contact_length * perp(normal).
+    out.s1 = origin + (i_chain_first ? c0 : c1);
+    out.s2 = origin + (i_chain_first ? c1 : c0);
+    return out;
+  }
 
   Vec2 weighted_normal = Vec2::Zero();
   Vec2 weighted_point = Vec2::Zero();
@@ -295,16 +595,16 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
     chord_sum += chord;
   }
 
-  out.status = OverlapStatus::overlapping;
-  out.crossing_count = ncross;
   out.contact_length = 0.5 * chord_sum;
   const double wn = weighted_normal.norm();
-  if (wn > 0.0 && weight_sum > 0.0) {
+  // The caps cancel when their weighted normals sum to rounding noise (every
+  // cap of zero area, or a symmetric deep overlap).
+  if (weight_sum > 0.0 && wn > 1e-12 * weight_sum) {
     out.normal = weighted_normal / wn;
-    out.contact_point = weighted_point / weight_sum;
+    out.contact_point = origin + weighted_point / weight_sum;
   } else {
-    out.normal = (pj.centre - pi.centre) / centre_distance;
-    out.contact_point = midpoint_sum / ncross;
+    out.normal = fallback_normal();
+    out.contact_point = origin + midpoint_sum / ncross;
   }
   const Vec2 half = 0.5 * out.contact_length * perp(out.normal);
   out.s1 = out.contact_point - half;

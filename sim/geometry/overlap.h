@@ -28,9 +28,12 @@
 // contact point is sum_m a_m mid_m / sum_m a_m, and the contact length is half
 // the summed chord lengths (for k = 1 the two chords coincide, so all three
 // reduce to the two-point rule above). When the caps cancel exactly (a
-// symmetric deep overlap, every cap of zero area) the normal falls back to the
-// direction between the centres and the contact point to the mean of the
-// chord midpoints; the rule is deterministic and symmetric in i and j.
+// symmetric deep overlap, every cap of zero area; in floating point: when
+// |sum_m a_m n_m| <= 1e-12 sum_m a_m) the normal falls back to the direction
+// between the centres and the contact point to the mean of the chord
+// midpoints; should the centres coincide too, the normal is +x or -x, the sign
+// set by the lexicographic order of the two corner lists (so still
+// antisymmetric). The rule is deterministic and symmetric in i and j.
 #pragma once
 
 #include "geometry/vec2.h"
@@ -44,7 +47,9 @@ inline constexpr int kMaxCorners = 128;
 // the corners' polar angles about `centre` in the body frame, ascending and
 // unwrapped (polar_angle[0] <= polar_angle[k] < polar_angle[0] + 2 pi); the
 // world angle of corner k is polar_angle[k] + rotation. The table lets the
-// routine find the corners facing the other polygon in O(log n).
+// routine find the corners facing the other polygon in O(log n). It is used
+// as a hint only: the window is then settled with exact cross products of the
+// world corners, so an inaccurate (or null) table costs time, not accuracy.
 struct PolygonView {
   const Vec2* corners = nullptr;  // world frame, counter-clockwise
   int n = 0;
@@ -72,9 +77,10 @@ struct Overlap {
 };
 
 // The overlap of polygons i and j. Cost: O(log n_i + log n_j) to find the
-// edges facing the other polygon's bounding circle, then O(k_i k_j) for the k
-// edges in those windows (a handful for a shallow contact, whatever the
-// number of corners).
+// edges facing the lens where the two bounding circles overlap, then
+// O(k_i k_j) for the k edges in those windows (one to three for a shallow
+// contact, whatever the number of corners). No allocation, no trigonometric
+// function call.
 Overlap overlap(const PolygonView& i, const PolygonView& j);
 
 // Fills `angles` (n entries) with the ascending, unwrapped polar angles of the

@@ -13,14 +13,25 @@ double signed_area(const Vec2* p, int n) {
 }
 
 MassProperties mass_properties(const std::vector<Vec2>& p, double density) {
-  // Fan of triangles (0, p_k, p_k+1) about the frame origin; the second
-  // moment of each triangle about the origin is (A/6)(|a|^2 + a.b + |b|^2).
+  // Fan of triangles (c, p_k, p_k+1) about a reference point c near the
+  // centroid; the second moment of each triangle about c is
+  // (A/6)(|a|^2 + a.b + |b|^2) with a, b the corners relative to c. Working
+  // relative to c, not to the frame origin, keeps the sums free of
+  // cancellation for a polygon far from the origin (a particle at 10 cm with
+  // a 1 mm radius would otherwise lose (10 cm / 1 mm)^2 eps of its moment of
+  // inertia in the parallel-axis step). c is the mean of the corners, built
+  // from differences to corner 0, which are exact to rounding at the
+  // polygon's own scale.
   const int n = static_cast<int>(p.size());
+  Vec2 mean_offset = Vec2::Zero();
+  for (int k = 0; k < n; ++k) mean_offset += p[k] - p[0];
+  mean_offset /= n;
+  auto local = [&](int k) { return Vec2((p[k] - p[0]) - mean_offset); };
   double area = 0.0, second_moment = 0.0;
   Vec2 first_moment = Vec2::Zero();
   for (int k = 0; k < n; ++k) {
-    const Vec2& a = p[k];
-    const Vec2& b = p[(k + 1) % n];
+    const Vec2 a = local(k);
+    const Vec2 b = local((k + 1) % n);
     const double tri = 0.5 * cross(a, b);
     area += tri;
     first_moment += tri * (a + b) / 3.0;
@@ -28,10 +39,11 @@ MassProperties mass_properties(const std::vector<Vec2>& p, double density) {
   }
   MassProperties m;
   m.area = area;
-  m.centroid = first_moment / area;
+  const Vec2 centroid_offset = first_moment / area;
+  m.centroid = p[0] + (mean_offset + centroid_offset);
   m.mass = density * area;
-  // Parallel-axis theorem moves the moment from the origin to the centroid.
-  m.inertia = density * (second_moment - area * m.centroid.squaredNorm());
+  // Parallel-axis theorem moves the moment from c to the centroid.
+  m.inertia = density * (second_moment - area * centroid_offset.squaredNorm());
   return m;
 }
 
@@ -47,21 +59,35 @@ void check_convex_ccw(const std::vector<Vec2>& p, const std::string& what) {
   }
   double scale = 0.0;
   for (const Vec2& c : p) scale = std::max(scale, (c - p[0]).norm());
+  // Repeated corners first: a repeated corner also makes a straight "turn",
+  // which would otherwise be reported in its place.
   for (int k = 0; k < n; ++k) {
     const Vec2& a = p[k];
     const Vec2& b = p[(k + 1) % n];
-    const Vec2& c = p[(k + 2) % n];
     if ((b - a).norm() <= 1e-12 * scale) {
       std::ostringstream os;
       os << "corners " << k << " and " << (k + 1) % n << " coincide at (" << a.x() << ", "
          << a.y() << "); expected distinct corners";
       fail(os.str());
     }
+  }
+  // Listed clockwise as a whole (negative signed area), before any single
+  // corner is blamed.
+  {
+    double twice = 0.0;
+    for (int k = 0; k < n; ++k) twice += cross(p[k] - p[0], p[(k + 1) % n] - p[0]);
+    if (twice < 0.0)
+      fail("the corners are listed clockwise (negative signed area); expected counter-clockwise");
+  }
+  for (int k = 0; k < n; ++k) {
+    const Vec2& a = p[k];
+    const Vec2& b = p[(k + 1) % n];
+    const Vec2& c = p[(k + 2) % n];
     const double turn = cross(b - a, c - b);
     if (turn <= 0.0) {
       std::ostringstream os;
       os << "the turn at corner " << (k + 1) % n << " (" << b.x() << ", " << b.y() << ") is "
-         << (turn < 0 ? "clockwise" : "straight")
+         << (turn < 0 ? "clockwise (the polygon is not convex)" : "straight")
          << "; expected a strictly convex polygon with counter-clockwise corners";
       fail(os.str());
     }

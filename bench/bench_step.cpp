@@ -1,0 +1,107 @@
+// Whole-step throughput (particle-steps per second) on settled piles of
+// regular 15-gons of 1 mm (density 5000 kg/m^2, dt = 2e-6 s, g = 9.81): the
+// work of the LAMMPS side-by-side (bench/lammps/). Not run by ctest.
+//
+//   bench_step --benchmark_counters_tabular=true
+//
+// A pile of 2,000 particles is settled once (0.25 s of simulated time) and
+// cached as a checkpoint in $TMPDIR; larger piles are side-by-side copies of
+// it in one wide box, so every size has the same contacts per particle.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+
+#include "core/world.h"
+#include "geometry/polygon.h"
+#include "io/checkpoint.h"
+#include "scenes/filling.h"
+
+namespace {
+
+using namespace polygran;
+namespace fs = std::filesystem;
+
+constexpr double kD = 1e-3;
+constexpr int kTileWidth = 40;  // diameters
+constexpr int kTileRows = 52;   // 40 d x 52 rows: about 2,000 particles
+
+std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+}
+
+// The settled 2k tile, built once and cached.
+const Checkpoint& settled_tile() {
+  static const Checkpoint tile = [] {
+    const fs::path cache = fs::temp_directory_path() / "polygran_bench_tile_v1.pgc";
+    if (fs::exists(cache)) {
+      try {
+        return read_checkpoint(cache);
+      } catch (const CheckpointError&) {
+      }
+    }
+    World w;
+    const double width = kTileWidth * kD;
+    w.add_wall("floor", rectangle(-2 * kD, -2 * kD, width + 2 * kD, 0.0));
+    w.add_wall("left", rectangle(-2 * kD, 0.0, 0.0, 80 * kD));
+    w.add_wall("right", rectangle(width, 0.0, width + 2 * kD, 80 * kD));
+    ParticleSpec spec;
+    SceneRng rng(2024);
+    fill_rows(w, spec, FillRegion{0.0, width, 0.0, kTileRows, 4}, rng);
+    for (int k = 0; k < 125000; ++k) w.step();
+    write_checkpoint(cache, w);
+    return make_checkpoint(w);
+  }();
+  return tile;
+}
+
+// `copies` tiles side by side in one box, with the given cohesion.
+World pile(int copies, int threads, double k_coh) {
+  const Checkpoint& tile = settled_tile();
+  WorldSettings s;
+  s.threads = threads;
+  s.law.k_coh = k_coh;
+  World w(s);
+  const double width = kTileWidth * kD;
+  w.add_wall("floor", rectangle(-2 * kD, -2 * kD, copies * width + 2 * kD, 0.0));
+  w.add_wall("left", rectangle(-2 * kD, 0.0, 0.0, 80 * kD));
+  w.add_wall("right", rectangle(copies * width, 0.0, copies * width + 2 * kD, 80 * kD));
+  const Particles& p = tile.particles;
+  for (int c = 0; c < copies; ++c) {
+    // Adjacent tiles meet where their walls were: a hair of clearance.
+    const Vec2 shift(c * (width + 1e-6), 0.0);
+    for (int k = 0; k < p.size(); ++k) {
+      std::vector<Vec2> corners;
+      for (int m = 0; m < p.corner_count[k]; ++m)
+        corners.push_back(p.world_corners[p.corner_begin[k] + m] + shift);
+      w.add_particle(corners, 5000.0, p.velocity[k], p.angular_velocity[k], 0);
+    }
+  }
+  for (int k = 0; k < 200; ++k) w.step();  // contacts and springs in place
+  return w;
+}
+
+void BM_Step(benchmark::State& state) {
+  const int copies = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const double k_coh = static_cast<double>(state.range(2));
+  World w = pile(copies, threads, k_coh);
+  for (auto _ : state) w.step();
+  const int n = w.particles().size();
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["particles"] = n;
+  state.counters["contacts_per_particle"] =
+      2.0 * (w.contacts().size()) / n + static_cast<double>(w.wall_contacts().size()) / n;
+  state.counters["threads"] = threads;
+  state.counters["k_coh"] = k_coh;
+}
+
+BENCHMARK(BM_Step)
+    ->ArgNames({"tiles", "threads", "k_coh"})
+    ->ArgsProduct({{1, 4, 16, 64}, {1, 2}, {0, 20000}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
