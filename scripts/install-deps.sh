@@ -12,6 +12,7 @@ packages=(
   libgtest-dev googletest libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   fonts-dejavu-core
+  ffmpeg                            # mp4 of a run (vis/animation)
 )
 
 missing=()

@@ -6,6 +6,7 @@
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
 #include "io/interrupt.h"
+#include "analysis/crater.h"
 #include "scenes/filling.h"
 
 namespace polygran {
@@ -168,6 +169,7 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
   while (!experiment_->done() && w.time() < hard_stop) {
     w.step();
     experiment_->after_step(w);
+    if (experiment_->done()) break;  // the last frame, with the regions, is written below
     if (w.time() >= next_frame_time_ - 0.5 * dt) write_frame();
     if (interrupt_requested()) {  // the flag stays set: a sweep's other runs stop too
       write_checkpoint();
@@ -196,7 +198,20 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
       steps_at_report = w.step_count();
     }
   }
-  if (series_->frame_times().empty() || series_->frame_times().back() < w.time()) write_frame();
+  // The final frame carries the analysis' region of every particle (A, B, C
+  // or none) for the crater, so that ParaView can colour by it.
+  if (series_->frame_times().empty() || series_->frame_times().back() < w.time()) {
+    FrameExtras extras;
+    std::vector<std::int32_t> regions;
+    if (crater_ && config_.text("run.scene") == "crater") {
+      const analysis::CraterMeasurements m = analysis::measure_crater(
+          analysis::grains_view(w.particles()), analysis::contact_samples(w.contacts(), w.wall_contacts()),
+          crater_->geometry);
+      regions.assign(m.labels.begin(), m.labels.end());
+      extras.particle_arrays.push_back(ExtraArray::of("region", regions));
+    }
+    series_->write_frame(w, extras);
+  }
   write_checkpoint();
   return Stop::finished;
 }
