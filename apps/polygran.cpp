@@ -117,6 +117,9 @@ int main(int argc, char** argv) {
   std::string analyze_dir;
   CLI::App* analyze = app.add_subcommand("analyze", "Measure a run's final state again (metrics.json, CSV files)");
   analyze->add_option("dir", analyze_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
+  int analyze_frame_index = -1;
+  analyze->add_option("--frame", analyze_frame_index,
+                      "Measure this frame of series.pvd from its .vtp files (default: the final state)");
 
 #ifdef POLYGRAN_WITH_VIS
   std::string render_dir;
@@ -199,6 +202,18 @@ int main(int argc, char** argv) {
 #endif
     if (*analyze) {
       const Run r = Run::resume(analyze_dir);
+      if (analyze_frame_index >= 0) {
+        if (analyze_frame_index >= r.series().frame_count())
+          throw std::runtime_error(analyze_dir + ": frame " + std::to_string(analyze_frame_index) +
+                                   " does not exist; the series has " + std::to_string(r.series().frame_count()) +
+                                   " frames");
+        const analysis::MetricList metrics = analyze_frame(r, analyze_frame_index);
+        char name[32];
+        std::snprintf(name, sizeof name, "analysis_frame_%06d", analyze_frame_index);
+        std::cout << "metrics: " << (fs::path(analyze_dir) / name / "metrics.json").string() << "\n";
+        print_headline_metrics(metrics);
+        return 0;
+      }
       const analysis::MetricList metrics = analyze_run(r);
       std::cout << "metrics: " << (fs::path(analyze_dir) / "metrics.json").string() << "\n";
       print_headline_metrics(metrics);

@@ -5,6 +5,7 @@ find_package(ZLIB REQUIRED)
 target_sources(polygran_sim PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/atomic_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/frame_reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/vtk_series.cpp
 )

@@ -2,6 +2,11 @@
 
 #include "analysis/contacts.h"
 #include "analysis/inputs.h"
+#include "io/frame_reader.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 
 namespace polygran {
 
@@ -27,6 +32,25 @@ analysis::CraterMeasurements measure_run_crater(const Run& run) {
   return analysis::measure_crater(analysis::grains_view(w.particles()),
                                   analysis::contact_samples(w.contacts(), w.wall_contacts()),
                                   run.crater()->geometry);
+}
+
+analysis::MetricList analyze_frame(const Run& run, int frame) {
+  if (!run.crater() || run.config().text("run.scene") != "crater")
+    throw std::runtime_error(run.run_dir().string() + ": frame analysis measures craters; this run is a " +
+                             run.config().text("run.scene"));
+  const FrameSnapshot s = read_frame(run.run_dir(), frame);
+  const analysis::CraterMeasurements m =
+      analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry);
+  analysis::MetricList metrics = analysis::crater_metrics(m);
+  metrics.push_back(analysis::metric("frame", frame, "count"));
+  metrics.push_back(analysis::metric("time", s.time, "s"));
+  char name[32];
+  std::snprintf(name, sizeof name, "analysis_frame_%06d", frame);
+  const std::filesystem::path dir = run.run_dir() / name;
+  std::filesystem::create_directories(dir);
+  analysis::write_crater_outputs(dir.string(), m);
+  analysis::write_metrics_json((dir / "metrics.json").string(), metrics);
+  return metrics;
 }
 
 analysis::MetricList analyze_run(const Run& run) {

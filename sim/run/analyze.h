@@ -14,6 +14,11 @@ namespace polygran {
 // files into run.run_dir(). Returns the metrics written to metrics.json.
 analysis::MetricList analyze_run(const Run& run);
 
+// Measures frame `frame` of the run's VTK series (read back from its .vtp
+// files) with the run's crater geometry and writes metrics.json and the CSV
+// tables into run_dir/analysis_frame_NNNNNN/. Returns the metrics.
+analysis::MetricList analyze_frame(const Run& run, int frame);
+
 // The crater measurements of a run's current state (also used by vis/).
 analysis::CraterMeasurements measure_run_crater(const Run& run);
 

@@ -5,7 +5,12 @@
 
 #include "core/state_hash.h"
 #include "run/config.h"
+#include "run/analyze.h"
 #include "run/runner.h"
+
+#include <unistd.h>
+
+#include <filesystem>
 #include "scenes/draining.h"
 
 namespace polygran {
@@ -57,6 +62,34 @@ TEST(Draining, StateRoundTripsExactly) {
   EXPECT_EQ(a.state_json(), b.state_json());
   EXPECT_EQ(b.series_time(), a.series_time());
   EXPECT_EQ(b.phase(), a.phase());
+}
+
+}  // namespace
+}  // namespace polygran
+
+namespace polygran {
+namespace {
+
+// The measurements of a finished run's last .vtp frame equal those of the
+// live state it was written from (the same code on data read back).
+TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
+  const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
+  const auto dir = std::filesystem::temp_directory_path() / ("polygran_frame_analysis_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  polygran::Run run = polygran::Run::start(c, dir);
+  ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
+  const analysis::MetricList live = analyze_run(run);
+  const analysis::MetricList read = analyze_frame(run, run.series().frame_count() - 1);
+  int compared = 0;
+  for (const auto& r : read) {
+    for (const auto& l : live) {
+      if (l.name != r.name || r.name == "frame" || r.name == "time") continue;
+      EXPECT_EQ(l.value, r.value) << r.name;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 30);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
