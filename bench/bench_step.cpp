@@ -10,7 +10,6 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
-#include <map>
 
 #include "core/world.h"
 #include "geometry/polygon.h"
@@ -25,10 +24,6 @@ namespace fs = std::filesystem;
 constexpr double kD = 1e-3;
 constexpr int kTileWidth = 40;  // diameters
 constexpr int kTileRows = 52;   // 40 d x 52 rows: about 2,000 particles
-
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
-  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
-}
 
 // The settled 2k tile, built once and cached.
 const Checkpoint& settled_tile() {

@@ -36,6 +36,11 @@ void check_convex_ccw(const std::vector<Vec2>& corners, const std::string& what)
 // counter-clockwise, with corner 0 at polar angle `phase` (rad).
 std::vector<Vec2> regular_polygon(int n, double r, double phase = 0.0);
 
+// The axis-aligned rectangle [x0, x1] x [y0, y1], counter-clockwise (walls).
+inline std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
+  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+}
+
 // Signed area (positive for counter-clockwise corners).
 double signed_area(const Vec2* corners, int n);
 

@@ -7,6 +7,7 @@
 #include "io/checkpoint.h"
 #include "io/interrupt.h"
 #include "analysis/crater.h"
+#include "geometry/polygon.h"
 #include "scenes/filling.h"
 
 namespace polygran {
@@ -14,10 +15,6 @@ namespace polygran {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
-  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
-}
 
 std::unique_ptr<Experiment> make_experiment(const Config& c, const std::optional<CraterScene>& crater) {
   if (crater) return std::make_unique<CraterExperiment>(*crater, c.draining());

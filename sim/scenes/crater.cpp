@@ -4,15 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "geometry/polygon.h"
 #include "scenes/filling.h"
 
 namespace polygran {
 
 namespace {
-
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
-  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
-}
 
 void require(bool ok, const std::string& key, const std::string& what) {
   if (!ok) throw std::invalid_argument("crater." + key + ": " + what);

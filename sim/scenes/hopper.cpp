@@ -19,10 +19,6 @@ std::vector<Vec2> slab(const Vec2& a, const Vec2& b, const Vec2& outward, double
   return p;
 }
 
-std::vector<Vec2> rectangle(double x0, double y0, double x1, double y1) {
-  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
-}
-
 }  // namespace
 
 CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {

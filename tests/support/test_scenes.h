@@ -18,7 +18,7 @@ inline std::vector<Vec2> ngon_at(int n, double r, const Vec2& c, double phase = 
 
 // An axis-aligned rectangle, counter-clockwise.
 inline std::vector<Vec2> box(double x0, double y0, double x1, double y1) {
-  return {Vec2(x0, y0), Vec2(x1, y0), Vec2(x1, y1), Vec2(x0, y1)};
+  return rectangle(x0, y0, x1, y1);
 }
 
 // A law with every dissipative and tangential effect switched off.

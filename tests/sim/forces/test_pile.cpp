@@ -102,7 +102,9 @@ TEST(LinkedCells, FindEveryPairOfOverlappingBoundingCircles) {
     for (int j = i + 1; j < n; ++j) {
       const bool overlap = (x[i] - x[j]).norm() < r[i] + r[j];
       expected += overlap;
-      if (overlap) EXPECT_NE(std::find(near.begin(), near.end(), j), near.end()) << i << " " << j;
+      if (overlap) {
+        EXPECT_NE(std::find(near.begin(), near.end(), j), near.end()) << i << " " << j;
+      }
     }
   }
   EXPECT_EQ(found, expected);
