@@ -349,20 +349,19 @@ void World::step() {
     drift(particles_, begin, end, dt);
     place_corners(particles_, begin, end);
   }
-  compute_forces();
-  std::vector<std::string> errors(nt);
+  compute_forces();  // leaves every scratch error empty, or throws
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
     int begin, end;
     share(n, t, nt, begin, end);
     kick(particles_, begin, end, 0.5 * dt);
-    check_motion(begin, end, errors[t]);
+    check_motion(begin, end, scratch_[t].error);
   }
   time_ += dt;
   ++step_;
-  for (const std::string& e : errors)
-    if (!e.empty()) throw SimulationError(e);
+  for (const ThreadScratch& s : scratch_)
+    if (!s.error.empty()) throw SimulationError(s.error);
 }
 
 double World::kinetic_energy() const {

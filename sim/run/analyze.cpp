@@ -25,6 +25,35 @@ void add_run_metrics(analysis::MetricList& m, const Run& run) {
   m.push_back(analysis::metric("kinetic_energy", w.kinetic_energy(), "J"));
 }
 
+// The draining protocol's outcome.
+void add_protocol_metrics(analysis::MetricList& m, const DrainingProtocol& p) {
+  const bool clogged = p.clog_detected_time() >= 0.0;
+  m.push_back(analysis::metric("stopper_opened_at", p.opening_time(), "s"));
+  m.push_back(analysis::flag_metric("settled_before_opening", p.settled_by_criterion()));
+  m.push_back(analysis::flag_metric("drained", p.outcome() == DrainOutcome::drained));
+  m.push_back(analysis::flag_metric("clog_detected", clogged));
+  m.push_back(analysis::metric("clog_detected_at", clogged ? p.clog_detected_time() : analysis::kNaN, "s"));
+  m.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.flow_resumed()));
+  m.push_back(analysis::flag_metric("time_limit_reached", p.outcome() == DrainOutcome::time_limit));
+  m.push_back(analysis::metric("discharged", static_cast<double>(p.below()), "count"));
+  m.push_back(analysis::metric("left_over_outlet", static_cast<double>(p.above_outlet()), "count"));
+}
+
+// Outflow rate and flow stop, from the samples after the stopper was removed.
+analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::OutflowSeries& series,
+                                                            const DrainingProtocol& p, const Config& c) {
+  analysis::OutflowSeries after;
+  for (std::size_t k = 0; k < series.t.size(); ++k) {
+    if (p.opening_time() < 0 || series.t[k] < p.opening_time()) continue;
+    after.t.push_back(series.t[k]);
+    after.below.push_back(series.below[k]);
+    after.above.push_back(series.above[k]);
+  }
+  analysis::ClogCriteria clog;
+  clog.hold_time = c.real("protocol.clog_time");
+  return analysis::measure_outflow(after, clog);
+}
+
 }  // namespace
 
 analysis::CraterMeasurements measure_run_crater(const Run& run) {
@@ -57,57 +86,29 @@ analysis::MetricList analyze_run(const Run& run) {
   const World& w = run.world();
   const std::string dir = run.run_dir().string();
   analysis::MetricList metrics;
-  if (run.crater() && run.config().text("run.scene") == "hopper") {
-    // A hopper has no heaps beside the outlet: its measurements are the outflow and clogging.
-    const auto& hopper = dynamic_cast<const CraterExperiment&>(run.experiment());
-    const DrainingProtocol& p = hopper.protocol();
-    analysis::OutflowSeries series{p.series_time(), p.series_below(), p.series_above()};
-    analysis::ClogCriteria clog;
-    clog.hold_time = run.config().real("protocol.clog_time");
-    const analysis::OutflowMeasurements outflow = analysis::measure_outflow(series, clog);
-    const analysis::RateFit& rate = outflow.rate;
-    add_run_metrics(metrics, run);
-    metrics.push_back(analysis::metric("outflow_rate", rate.rate, "particles/s"));
-    metrics.push_back(analysis::metric("outlet_width", run.config().real("hopper.outlet_width"), "d"));
-    metrics.push_back(analysis::flag_metric("clog_detected", p.clog_detected_time() >= 0.0));
-    metrics.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.flow_resumed()));
-    metrics.push_back(analysis::metric("discharged", static_cast<double>(p.below()), "count"));
-    metrics.push_back(analysis::metric("left_over_outlet", static_cast<double>(p.above_outlet()), "count"));
-    analysis::write_time_series_csv(dir + "/outflow.csv", series.t, {{"below", series.below}, {"above", series.above}});
-    analysis::write_metrics_json(dir + "/metrics.json", metrics);
-    return metrics;
-  }
   if (run.crater()) {
-    const auto& crater = dynamic_cast<const CraterExperiment&>(run.experiment());
-    const DrainingProtocol& p = crater.protocol();
+    const DrainingProtocol& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
+    const analysis::OutflowSeries series{p.series_time(), p.series_below(), p.series_above()};
+    const analysis::OutflowMeasurements outflow = measure_outflow_after_opening(series, p, run.config());
+    if (run.config().text("run.scene") == "hopper") {
+      // A hopper has no heaps beside the outlet: its measurements are the outflow and clogging.
+      add_run_metrics(metrics, run);
+      metrics.push_back(analysis::metric("outflow_rate", outflow.rate.rate, "particles/s"));
+      metrics.push_back(analysis::metric("outlet_width", run.config().real("hopper.outlet_width"), "d"));
+      add_protocol_metrics(metrics, p);
+      analysis::write_time_series_csv(dir + "/outflow.csv", series.t,
+                                      {{"below", series.below}, {"above", series.above}});
+      analysis::write_metrics_json(dir + "/metrics.json", metrics);
+      return metrics;
+    }
     const analysis::CraterMeasurements m = measure_run_crater(run);
     const analysis::GrainsView grains = analysis::grains_view(w.particles());
     const std::vector<analysis::Pair> end_pairs = analysis::contact_pairs(w.contacts());
     const analysis::PersistenceResult persistence = analysis::persistence(
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
-    analysis::OutflowSeries series{p.series_time(), p.series_below(), p.series_above()};
-    // Outflow after the stopper was removed only.
-    analysis::OutflowSeries after;
-    for (std::size_t k = 0; k < series.t.size(); ++k) {
-      if (p.opening_time() < 0 || series.t[k] < p.opening_time()) continue;
-      after.t.push_back(series.t[k]);
-      after.below.push_back(series.below[k]);
-      after.above.push_back(series.above[k]);
-    }
-    analysis::ClogCriteria clog;
-    clog.hold_time = run.config().real("protocol.clog_time");
-    const analysis::OutflowMeasurements outflow = analysis::measure_outflow(after, clog);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
     add_run_metrics(metrics, run);
-    metrics.push_back(analysis::metric("stopper_opened_at", p.opening_time(), "s"));
-    metrics.push_back(analysis::flag_metric("settled_before_opening", p.settled_by_criterion()));
-    metrics.push_back(analysis::flag_metric("drained", p.outcome() == DrainOutcome::drained));
-    metrics.push_back(analysis::flag_metric("clog_detected", p.clog_detected_time() >= 0.0));
-    metrics.push_back(analysis::metric("clog_detected_at", p.clog_detected_time() >= 0 ? p.clog_detected_time() : analysis::kNaN, "s"));
-    metrics.push_back(analysis::flag_metric("unclogged_after_k_coh_zero", p.flow_resumed()));
-    metrics.push_back(analysis::flag_metric("time_limit_reached", p.outcome() == DrainOutcome::time_limit));
-    metrics.push_back(analysis::metric("discharged", static_cast<double>(p.below()), "count"));
-    metrics.push_back(analysis::metric("left_over_outlet", static_cast<double>(p.above_outlet()), "count"));
+    add_protocol_metrics(metrics, p);
     analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);
     analysis::write_metrics_json(dir + "/metrics.json", metrics);
     return metrics;
