@@ -27,7 +27,7 @@ struct Shape {
   std::vector<Vec2> body, world;
   std::vector<double> angles;
   Vec2 position = Vec2::Zero();
-  double rotation = 0.0, radius = 0.0;
+  double rotation = 0.0, radius = 0.0, angle_step = 0.0;
 
   PolygonView view() const {
     PolygonView v;
@@ -37,6 +37,7 @@ struct Shape {
     v.radius = radius;
     v.polar_angle = angles.data();
     v.rotation = rotation;
+    v.angle_step = angle_step;
     return v;
   }
 };
@@ -48,6 +49,7 @@ Shape place(const std::vector<Vec2>& body, const Vec2& position, double rotation
   s.rotation = rotation;
   s.angles.resize(body.size());
   polar_angles(body.data(), static_cast<int>(body.size()), Vec2::Zero(), s.angles.data());
+  s.angle_step = uniform_angle_step(s.angles.data(), static_cast<int>(body.size()));
   const double c = std::cos(rotation), sn = std::sin(rotation);
   for (const Vec2& b : body) {
     s.world.push_back(position + rotate(b, c, sn));

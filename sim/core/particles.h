@@ -32,6 +32,7 @@ struct Particles {
   std::vector<int> corner_begin, corner_count;
   std::vector<Vec2> body_corners;
   std::vector<double> polar_angle;        // body-frame polar angles, see PolygonView
+  std::vector<double> angle_step;         // per particle: 2 pi / n if regular, else 0 (rad)
   std::vector<Vec2> world_corners;        // updated after every drift
 
   int size() const { return static_cast<int>(position.size()); }
@@ -44,6 +45,7 @@ struct Particles {
     v.radius = radius[p];
     v.polar_angle = polar_angle.data() + corner_begin[p];
     v.rotation = angle[p];
+    v.angle_step = angle_step[p];
     return v;
   }
 };
@@ -60,6 +62,7 @@ struct Wall {
   std::string name;
   std::vector<Vec2> corners;       // world frame, counter-clockwise
   std::vector<double> polar_angle;
+  double angle_step = 0.0;         // 2 pi / n if the corners are regular, else 0 (rad)
   Vec2 centre = Vec2::Zero();      // centroid
   double radius = 0.0;             // bounding circle about the centroid
   Vec2 box_min = Vec2::Zero(), box_max = Vec2::Zero();  // bounding box
@@ -73,8 +76,13 @@ struct Wall {
     v.radius = radius;
     v.polar_angle = polar_angle.data();
     v.rotation = 0.0;
+    v.angle_step = angle_step;
     return v;
   }
 };
+
+// Fills Particles::angle_step and Wall::angle_step from the polar-angle
+// tables (after the tables were read, e.g. from a checkpoint).
+void derive_angle_steps(Particles& particles, std::vector<Wall>& walls);
 
 }  // namespace polygran

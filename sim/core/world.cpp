@@ -12,6 +12,15 @@
 
 namespace polygran {
 
+void derive_angle_steps(Particles& particles, std::vector<Wall>& walls) {
+  particles.angle_step.resize(particles.size());
+  for (int k = 0; k < particles.size(); ++k)
+    particles.angle_step[k] = uniform_angle_step(particles.polar_angle.data() + particles.corner_begin[k],
+                                                 particles.corner_count[k]);
+  for (Wall& w : walls)
+    w.angle_step = uniform_angle_step(w.polar_angle.data(), static_cast<int>(w.corners.size()));
+}
+
 World::World(const WorldSettings& settings) : settings_(settings) {}
 
 int World::add_particle(const std::vector<Vec2>& corners, double density, const Vec2& velocity,
@@ -49,6 +58,8 @@ int World::add_particle(const std::vector<Vec2>& corners, double density, const 
   p.polar_angle.resize(p.body_corners.size());
   polar_angles(p.body_corners.data() + p.corner_begin.back(), p.corner_count.back(),
                Vec2::Zero(), p.polar_angle.data() + p.corner_begin.back());
+  p.angle_step.push_back(uniform_angle_step(p.polar_angle.data() + p.corner_begin.back(),
+                                            p.corner_count.back()));
   max_radius_ = std::max(max_radius_, radius);
   info_.id.push_back(index);
   info_.layer.push_back(layer);
@@ -72,6 +83,7 @@ int World::add_wall(const std::string& name, const std::vector<Vec2>& corners) {
   }
   w.polar_angle.resize(corners.size());
   polar_angles(corners.data(), static_cast<int>(corners.size()), w.centre, w.polar_angle.data());
+  w.angle_step = uniform_angle_step(w.polar_angle.data(), static_cast<int>(corners.size()));
   walls_.push_back(std::move(w));
   forces_valid_ = false;
   return static_cast<int>(walls_.size()) - 1;
@@ -89,6 +101,7 @@ void World::restore(Particles particles, ParticleInfo info, std::vector<Wall> wa
   step_ = step;
   max_radius_ = 0.0;
   for (double r : particles_.radius) max_radius_ = std::max(max_radius_, r);
+  derive_angle_steps(particles_, walls_);
   particles_.world_corners.resize(particles_.body_corners.size());
   place_corners(particles_, 0, particles_.size());
   forces_valid_ = true;

@@ -18,6 +18,13 @@ void polar_angles(const Vec2* corners, int n, const Vec2& centre, double* angles
   }
 }
 
+double uniform_angle_step(const double* angles, int n) {
+  const double step = 2.0 * M_PI / n;
+  for (int k = 1; k < n; ++k)
+    if (!(std::abs(angles[k] - angles[0] - k * step) <= 1e-9)) return 0.0;
+  return step;
+}
+
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
@@ -52,6 +59,31 @@ inline double rough_atan2(double y, double x) {
   return y < 0.0 ? -a : a;
 }
 
+// lens_window for a polygon whose corners advance in equal polar-angle steps
+// (a regular polygon): corner k lies at the world polar angle
+// polar_angle[0] + rotation + k step, and edge k spans the polar angles of its
+// two corners (the centre is inside), so the edges meeting the cone of
+// half-angle a about u are those from floor((alpha - a) / step) to
+// ceil((alpha + a) / step) - 1, alpha the polar angle of u. `direction` is
+// alpha from rough_atan2 (largest error 0.0038 rad on a scan of 2e7 angles);
+// a is bounded from above by tan a = s / c (beyond 45 degrees by rough_atan2
+// plus its error); the cone is widened by kSlack against the error of alpha and the
+// rounding of the world corners, so the window may hold an edge more than
+// needed, never one less. (c, s): cosine and sine of the half-angle, c > 0.
+EdgeWindow regular_window(const PolygonView& p, double direction, double c, double s) {
+  constexpr double kSlack = 0.01;  // rad
+  constexpr double kInvTwoPi = 1.0 / kTwoPi;
+  const int n = p.n;
+  const double half = (s <= c ? s / c : rough_atan2(s, c) + kSlack) + kSlack;
+  double alpha = direction - p.rotation - p.polar_angle[0];
+  alpha -= kTwoPi * std::floor(alpha * kInvTwoPi);  // into [0, 2 pi)
+  const double corners_per_radian = n * kInvTwoPi;
+  const double lo = (alpha - half) * corners_per_radian, hi = (alpha + half) * corners_per_radian;
+  const int first = static_cast<int>(std::floor(lo)), last = static_cast<int>(std::ceil(hi));
+  if (last - first >= n) return {0, n, true};
+  return {first < 0 ? first + n : (first >= n ? first - n : first), last - first, false};
+}
+
 // The edges of p that can meet the lens D_p ∩ D_o of p's (padded) bounding
 // disk and the other polygon's, whose centre lies at distance `dist` in the
 // direction of the unit vector `u` from p's centre. The overlap lies in the
@@ -70,7 +102,10 @@ inline double rough_atan2(double y, double x) {
 // built from cos a and sin a, and every decision is a cross product of the
 // world corners; the table (searched with a rough angle) only says where to
 // look, so the window is exact even if the table were stale.
-EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double dist, double rp, double ro) {
+// `direction`: the polar angle of u from rough_atan2 (used for regular
+// polygons only).
+EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double direction, double dist, double rp,
+                       double ro) {
   const int n = p.n;
   if (dist <= ro) return {0, n, true};  // p's centre is in the lens: all edges
   double c, s;
@@ -79,9 +114,9 @@ EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double dist, double 
     c = std::sqrt((1.0 - s) * (1.0 + s));
   } else {
     // 1 -+ cos a as products of differences, free of cancellation.
-    const double two = 2.0 * dist * rp;
-    const double one_minus = (ro - dist + rp) * (ro + dist - rp) / two;
-    const double one_plus = (dist + rp - ro) * (dist + rp + ro) / two;
+    const double inv_two = 0.5 / (dist * rp);
+    const double one_minus = (ro - dist + rp) * (ro + dist - rp) * inv_two;
+    const double one_plus = (dist + rp - ro) * (dist + rp + ro) * inv_two;
     c = 1.0 - one_minus;
     s = std::sqrt(std::max(0.0, one_minus * one_plus));
   }
@@ -89,6 +124,7 @@ EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double dist, double 
   constexpr double kPad = 1e-9;
   const double cw = c - kPad * s, sw = s + kPad * c;
   if (!(cw > 1e-6)) return {0, n, true};  // a cone of half the plane or more
+  if (p.angle_step > 0.0) return regular_window(p, direction, cw, sw);
   const Vec2 lo(cw * u.x() + sw * u.y(), cw * u.y() - sw * u.x());  // u turned by -a
   const Vec2 hi(cw * u.x() - sw * u.y(), cw * u.y() + sw * u.x());  // u turned by +a
   const Vec2& centre = p.centre;
@@ -238,109 +274,176 @@ struct BoundaryPosition {
 // polygons plus their crossings.
 constexpr int kMaxOverlapPoints = 4 * kMaxCorners;
 
+// The window corners and edges of both polygons in the local frame at the
+// lens: what every stage after the windows reads.
+struct LocalFrame {
+  EdgeWindow wi, wj;
+  int ki = 0, kj = 0;                // edges in the windows
+  Vec2 origin, ci, cj;               // origin (world); centres (local)
+  double ri = 0.0, rj = 0.0;         // padded bounding radii
+  double scale = 0.0, tol = 0.0, tol2 = 0.0;
+  std::array<Vec2, kMaxCorners + 1> P, Q;  // window corners of i and j
+  std::array<Vec2, kMaxCorners> E, F;      // window edges of i and j
+  std::array<double, kMaxCorners> tol_e, tol_f;  // tol^2 |edge|^2
+};
+
+// A crossing of i's window edge e with j's window edge f (local indices):
+// x = P[e] + t E[e] = Q[f] + u F[f].
+struct Crossing {
+  Vec2 x;
+  int e, f;
+  double t, u;
+};
+
+constexpr int kMaxCrossings = 2 * kMaxCorners;
+
+// The usual contact: two crossings, nothing within tol of an edge it does not
+// lie on, neither window the whole polygon. The outline of i then enters j at
+// one crossing and leaves it at the other; the overlap polygon is i's chain
+// between them followed by j's chain back, both counter-clockwise, so it needs
+// no sorting and no labelling of its edges. It is the general walk's answer in
+// this case (every point's provenance is exact, no edge is shared). Returns
+// false, leaving `out` alone, when any precondition fails: the general path
+// then decides.
+bool two_crossing_overlap(const LocalFrame& L, const Crossing& a, const Crossing& b, Overlap& out) {
+  // i enters j where i's edge points to the inner side of j's edge.
+  const double turn_a = cross(L.F[a.f], L.E[a.e]), turn_b = cross(L.F[b.f], L.E[b.e]);
+  const Crossing* in = &a;
+  const Crossing* exit = &b;
+  if (turn_a < 0.0 && turn_b > 0.0) std::swap(in, exit);
+  else if (!(turn_a > 0.0 && turn_b < 0.0)) return false;
+  // i's chain runs forward from the entry to the exit, j's from the exit to
+  // the entry; within a window that is not the whole polygon neither wraps.
+  if (exit->e < in->e || (exit->e == in->e && !(exit->t > in->t))) return false;
+  if (in->f < exit->f || (in->f == exit->f && !(in->u > exit->u))) return false;
+  // i's corners on its chain must be strictly inside j (beyond tol of every
+  // window edge), as the general path's own test would find them. j's corners
+  // on its chain were checked against i's edges by the crossing loop.
+  for (int c = in->e + 1; c <= exit->e; ++c)
+    for (int f = 0; f < L.kj; ++f) {
+      const double sv = cross(L.F[f], L.P[c] - L.Q[f]);
+      if (!(sv > 0.0 && sv * sv > L.tol_f[f])) return false;
+    }
+  // Area and centroid, shoelace about the entry point.
+  const Vec2 m = in->x;
+  double twice_area = 0.0;
+  Vec2 moment = Vec2::Zero();
+  Vec2 prev = Vec2::Zero();  // in->x - m
+  auto add = [&](const Vec2& x) {
+    const Vec2 next = x - m;
+    const double c = cross(prev, next);
+    twice_area += c;
+    moment += c * (prev + next);
+    prev = next;
+  };
+  for (int c = in->e + 1; c <= exit->e; ++c) add(L.P[c]);
+  add(exit->x);
+  for (int c = exit->f + 1; c <= in->f; ++c) add(L.Q[c]);
+  add(m);
+  const double area = 0.5 * twice_area;
+  if (!(area > 1e-15 * L.scale * L.scale)) return false;
+  const Vec2 t = exit->x - in->x;
+  const double chord = t.norm();
+  if (!(chord > 0.0)) return false;
+  out.status = OverlapStatus::overlapping;
+  out.overlap_area = area;
+  out.overlap_centroid = L.origin + m + moment / (6.0 * area);
+  out.crossing_count = 2;
+  // s1 starts i's chain, so s2 - s1 = contact_length * perp(normal) with the
+  // normal towards j.
+  out.s1 = L.origin + in->x;
+  out.s2 = L.origin + exit->x;
+  out.contact_length = chord;
+  out.normal = Vec2(t.y(), -t.x()) / chord;
+  out.contact_point = L.origin + 0.5 * (in->x + exit->x);
+  return true;
+}
+
+// Every other overlap: any number of crossings, points on or near edges they
+// were not built on, collinear stretches, full windows. Steps (5)-(9).
+Overlap general_overlap(const PolygonView& pi, const PolygonView& pj, const LocalFrame& L,
+                        const Crossing* crossing, int crossings);
+
 }  // namespace
 
 // The steps: (1) bounding circles apart -> separate; (2) the edge windows
 // facing the lens of the two circles; (3) the window corners in a local frame
 // at the lens (rounding at the contact's scale, not the world position's);
-// (4) crossings of window edges, decided by side tests that also say which
-// corners of j are inside i; (5) corners inside the other polygon; (6) the
-// points ordered by a pseudo-angle about their mean; (7) area and centroid;
-// (8) each edge of the overlap assigned to i's outline, j's or both, from the
-// edges its end points were built on, and the walk that finds the crossing
-// points; (9) the contact line by overlap.h's rule. No allocation, no call
-// of a trigonometric function.
+// (4) crossings of window edges; then for the usual two crossings in general
+// position the overlap polygon directly, otherwise: (5) corners inside the
+// other polygon; (6) the points ordered by a pseudo-angle about their mean;
+// (7) area and centroid; (8) each edge of the overlap assigned to i's
+// outline, j's or both, from the edges its end points were built on, and the
+// walk that finds the crossing points; (9) the contact line by overlap.h's
+// rule. No allocation, no call of a trigonometric function.
 Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
-  Overlap out;
   const Vec2 d = pj.centre - pi.centre;
   const double dist2 = d.squaredNorm();
   const double ri = padded_radius(pi), rj = padded_radius(pj);
-  if (!(dist2 < (ri + rj) * (ri + rj))) return out;  // bounding circles apart
+  if (!(dist2 < (ri + rj) * (ri + rj))) return Overlap();  // bounding circles apart
   const double dist = std::sqrt(dist2);
   const Vec2 u = dist > 0.0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
-  const EdgeWindow wi = lens_window(pi, u, dist, ri, rj);
-  const EdgeWindow wj = lens_window(pj, -u, dist, rj, ri);
-  const int ki = wi.count, kj = wj.count;
 
+  LocalFrame L;
+  const double direction = rough_atan2(u.y(), u.x());  // of u; -u points the other way
+  L.wi = lens_window(pi, u, direction, dist, ri, rj);
+  L.wj = lens_window(pj, -u, direction + M_PI, dist, rj, ri);
+  const int ki = L.ki = L.wi.count, kj = L.kj = L.wj.count;
+  L.ri = ri;
+  L.rj = rj;
   // Local frame: the origin is the middle of the lens on the line of centres.
-  const Vec2 origin = dist > 0.0 ? Vec2(pi.centre + (0.5 * (ri - rj + dist) / dist) * d) : pi.centre;
-  std::array<Vec2, kMaxCorners + 1> P, Q;  // window corners of i and j, local
-  load_corners(pi, wi, origin, P.data());
-  load_corners(pj, wj, origin, Q.data());
-  const Vec2 ci = pi.centre - origin, cj = pj.centre - origin;
-  const int corners_i = wi.full ? ki : ki + 1;  // distinct corners in the window
-  const int corners_j = wj.full ? kj : kj + 1;
+  L.origin = dist > 0.0 ? Vec2(pi.centre + (0.5 * (ri - rj + dist) / dist) * d) : pi.centre;
+  load_corners(pi, L.wi, L.origin, L.P.data());
+  load_corners(pj, L.wj, L.origin, L.Q.data());
+  L.ci = pi.centre - L.origin;
+  L.cj = pj.centre - L.origin;
 
   // Points within `tol` of an edge count as lying on it (a corner on the
   // other's edge, collinear edges): well above the rounding of the crossing
   // computations (~eps r), far below any physical overlap. An overlap thinner
   // than tol, whose sides the tolerance cannot tell apart, is classified again
   // without it (see the walk below).
-  const double scale = pi.radius + pj.radius;
-  const double tol = 1e-11 * scale;
-  const double tol2 = tol * tol;
-
-  // Edge vectors and the squared on-edge thresholds tol^2 |edge|^2.
-  std::array<Vec2, kMaxCorners> E, F;
-  std::array<double, kMaxCorners> tol_e, tol_f;
+  L.scale = pi.radius + pj.radius;
+  L.tol = 1e-11 * L.scale;
+  L.tol2 = L.tol * L.tol;
   for (int e = 0; e < ki; ++e) {
-    E[e] = P[e + 1] - P[e];
-    tol_e[e] = tol2 * E[e].squaredNorm();
+    L.E[e] = L.P[e + 1] - L.P[e];
+    L.tol_e[e] = L.tol2 * L.E[e].squaredNorm();
   }
   for (int f = 0; f < kj; ++f) {
-    F[f] = Q[f + 1] - Q[f];
-    tol_f[f] = tol2 * F[f].squaredNorm();
+    L.F[f] = L.Q[f + 1] - L.Q[f];
+    L.tol_f[f] = L.tol2 * L.F[f].squaredNorm();
   }
-
-  std::array<Point, kMaxOverlapPoints> pts;
-  int count = 0;
 
   // Crossings of the outlines. Every crossing lies in the lens, hence on edges
   // of both windows. s is the side of j's corner f with respect to i's edge e
-  // (cross product, > 0 on the inner side); min_s[f] its minimum over the
-  // window decides below whether the corner is inside i, and on_i_of_q[f]
-  // collects the edges of i it lies on (within tol). The same numbers decide
-  // the crossings, so the two decisions cannot contradict each other.
-  std::array<double, kMaxCorners + 1> min_s;
-  std::array<EdgeSet, kMaxCorners + 1> on_i_of_q, near_i_of_q;
-  for (int f = 0; f <= kj; ++f) {
-    min_s[f] = INFINITY;
-    on_i_of_q[f] = near_i_of_q[f] = EdgeSet::none();
-  }
-  auto side_of_q = [&](int f, int e, double sv) {
-    min_s[f] = std::min(min_s[f], sv);
-    if (sv == 0.0) on_i_of_q[f].add(e);
-    else if (sv * sv <= tol_e[e]) near_i_of_q[f].add(e);
-  };
+  // (cross product, > 0 on the inner side), p the side of i's corners with
+  // respect to j's edge f. `near`: some corner lies within tol of an edge's
+  // line, the case the general path's tolerances are for.
+  std::array<Crossing, kMaxCrossings> crossing;
   int crossings = 0;
+  bool near = false;
   for (int e = 0; e < ki; ++e) {
-    const Vec2 a = P[e];
-    const Vec2 Ee = E[e];
-    double s0 = cross(Ee, Q[0] - a);
-    side_of_q(0, e, s0);
+    const Vec2 a = L.P[e];
+    const Vec2 Ee = L.E[e];
+    double s0 = cross(Ee, L.Q[0] - a);
+    near |= s0 * s0 <= L.tol_e[e];
     for (int f = 0; f < kj; ++f) {
-      const double s1 = cross(Ee, Q[f + 1] - a);
-      side_of_q(f + 1, e, s1);
+      const double s1 = cross(Ee, L.Q[f + 1] - a);
+      near |= s1 * s1 <= L.tol_e[e];
       // j's edge f reaches the line of i's edge e unless both ends are
       // strictly on one side (or both on the line: collinear, no crossing).
       const bool apart = (s0 > 0.0) == (s1 > 0.0) && (s0 < 0.0) == (s1 < 0.0);
       if (!apart) {
-        const double p0 = cross(F[f], a - Q[f]), p1 = cross(F[f], P[e + 1] - Q[f]);
+        const double p0 = cross(L.F[f], a - L.Q[f]), p1 = cross(L.F[f], L.P[e + 1] - L.Q[f]);
         if (!((p0 > 0.0 && p1 > 0.0) || (p0 < 0.0 && p1 < 0.0) || p0 == p1)) {
-          const double t = p0 / (p0 - p1);  // along i's edge e
-          const double u = s0 / (s0 - s1);  // along j's edge f
-          Point& x = pts[count++];
-          x.x = a + t * Ee;
-          x.on_i = x.on_j = x.near_i = x.near_j = EdgeSet::none();
-          x.on_i.add(e);
-          x.on_j.add(f);
-          // A crossing at (or within tol of) a corner also lies on the next edge.
-          const double e2 = E[e].squaredNorm(), f2 = F[f].squaredNorm();
-          (t == 0.0 ? x.on_i : x.near_i).add(t * t * e2 <= tol2 ? edge_before(wi, e) : -1);
-          (t == 1.0 ? x.on_i : x.near_i).add((1.0 - t) * (1.0 - t) * e2 <= tol2 ? edge_after(wi, e + 1) : -1);
-          (u == 0.0 ? x.on_j : x.near_j).add(u * u * f2 <= tol2 ? edge_before(wj, f) : -1);
-          (u == 1.0 ? x.on_j : x.near_j).add((1.0 - u) * (1.0 - u) * f2 <= tol2 ? edge_after(wj, f + 1) : -1);
-          ++crossings;
+          near |= p0 * p0 <= L.tol_f[f] || p1 * p1 <= L.tol_f[f];
+          Crossing& x = crossing[crossings++];
+          x.t = p0 / (p0 - p1);  // along i's edge e
+          x.u = s0 / (s0 - s1);  // along j's edge f
+          x.x = a + x.t * Ee;
+          x.e = e;
+          x.f = f;
         }
       }
       s0 = s1;
@@ -350,11 +453,77 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   if (crossings == 0) {
     // No crossing: disjoint, or one polygon inside the other. Containment
     // needs the inner centre inside the outer bounding circle.
+    Overlap out;
     if (dist < std::max(pi.radius, pj.radius) &&
         (inside_all(pj, pi.corners[0]) || inside_all(pi, pj.corners[0])))
       out.status = OverlapStatus::contained;
     return out;
   }
+  Overlap out;
+  if (crossings == 2 && !near && !L.wi.full && !L.wj.full &&
+      two_crossing_overlap(L, crossing[0], crossing[1], out))
+    return out;
+  return general_overlap(pi, pj, L, crossing.data(), crossings);
+}
+
+namespace {
+
+Overlap general_overlap(const PolygonView& pi, const PolygonView& pj, const LocalFrame& L,
+                        const Crossing* crossing, int crossings) {
+  Overlap out;
+  const auto& P = L.P;
+  const auto& Q = L.Q;
+  const auto& F = L.F;
+  const auto& tol_f = L.tol_f;
+  const EdgeWindow& wi = L.wi;
+  const EdgeWindow& wj = L.wj;
+  const int ki = L.ki, kj = L.kj;
+  const Vec2& origin = L.origin;
+  const Vec2& ci = L.ci;
+  const Vec2& cj = L.cj;
+  const double ri = L.ri, rj = L.rj, scale = L.scale, tol = L.tol, tol2 = L.tol2;
+  const Vec2 d = pj.centre - pi.centre;
+  const double dist = d.norm();
+  const int corners_i = wi.full ? ki : ki + 1;  // distinct corners in the window
+  const int corners_j = wj.full ? kj : kj + 1;
+
+  std::array<Point, kMaxOverlapPoints> pts;
+  int count = 0;
+
+  // The crossings with the edges they lie on: a crossing at (or within tol
+  // of) a corner also lies on the next edge.
+  for (int k = 0; k < crossings; ++k) {
+    const Crossing& c = crossing[k];
+    Point& x = pts[count++];
+    x.x = c.x;
+    x.on_i = x.on_j = x.near_i = x.near_j = EdgeSet::none();
+    x.on_i.add(c.e);
+    x.on_j.add(c.f);
+    const double t = c.t, u = c.u;
+    const double e2 = L.E[c.e].squaredNorm(), f2 = F[c.f].squaredNorm();
+    (t == 0.0 ? x.on_i : x.near_i).add(t * t * e2 <= tol2 ? edge_before(wi, c.e) : -1);
+    (t == 1.0 ? x.on_i : x.near_i).add((1.0 - t) * (1.0 - t) * e2 <= tol2 ? edge_after(wi, c.e + 1) : -1);
+    (u == 0.0 ? x.on_j : x.near_j).add(u * u * f2 <= tol2 ? edge_before(wj, c.f) : -1);
+    (u == 1.0 ? x.on_j : x.near_j).add((1.0 - u) * (1.0 - u) * f2 <= tol2 ? edge_after(wj, c.f + 1) : -1);
+  }
+
+  // The side of each of j's corners with respect to i's window edges, by the
+  // crossing loop's own arithmetic (so the decisions cannot contradict it):
+  // min_s[f] decides below whether the corner is inside i, on_i_of_q[f] and
+  // near_i_of_q[f] collect the edges of i it lies on (exactly, within tol).
+  std::array<double, kMaxCorners + 1> min_s;
+  std::array<EdgeSet, kMaxCorners + 1> on_i_of_q, near_i_of_q;
+  for (int f = 0; f <= kj; ++f) {
+    min_s[f] = INFINITY;
+    on_i_of_q[f] = near_i_of_q[f] = EdgeSet::none();
+  }
+  for (int e = 0; e < ki; ++e)
+    for (int f = 0; f <= kj; ++f) {
+      const double sv = cross(L.E[e], Q[f] - P[e]);
+      min_s[f] = std::min(min_s[f], sv);
+      if (sv == 0.0) on_i_of_q[f].add(e);
+      else if (sv * sv <= L.tol_e[e]) near_i_of_q[f].add(e);
+    }
 
   // Corners inside the other polygon. The outlines cross, so a corner x of i
   // on the inner side of every edge of j's window is in j: were it outside,
@@ -397,6 +566,7 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
     p.on_j.add(edge_before(wj, c));
     p.on_j.add(edge_after(wj, c));
   }
+
 
   // The overlap polygon is convex: order its points by angle about their mean.
   Vec2 mean = Vec2::Zero();
@@ -450,7 +620,6 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   // only the exact provenance counts. Returns the number of crossings, or -1
   // if every edge is shared.
   std::array<Side, kMaxOverlapPoints> side;
-  constexpr int kMaxCrossings = 2 * kMaxCorners;
   std::array<BoundaryPosition, kMaxCrossings> cross_at;
   std::array<Side, kMaxCrossings> chain_before;  // outline of the chain ending at the crossing
   auto length = [&](int k) { return (o[k + 1 == count ? 0 : k + 1] - o[k]).norm(); };
@@ -611,5 +780,7 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   out.s2 = out.contact_point + half;
   return out;
 }
+
+}  // namespace
 
 }  // namespace polygran

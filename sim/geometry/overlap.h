@@ -50,6 +50,10 @@ inline constexpr int kMaxCorners = 128;
 // routine find the corners facing the other polygon in O(log n). It is used
 // as a hint only: the window is then settled with exact cross products of the
 // world corners, so an inaccurate (or null) table costs time, not accuracy.
+// `angle_step` is 2 pi / n when the table is uniform (the corners of a
+// regular polygon, see uniform_angle_step): the facing corners then follow
+// from one angle divided by the step, with no search, and the table and
+// `rotation` are trusted (to within 0.002 rad) instead of being a hint.
 struct PolygonView {
   const Vec2* corners = nullptr;  // world frame, counter-clockwise
   int n = 0;
@@ -57,6 +61,7 @@ struct PolygonView {
   double radius = 0.0;            // bounding circle: max |corner - centre| (m)
   const double* polar_angle = nullptr;
   double rotation = 0.0;          // body-to-world angle (rad)
+  double angle_step = 0.0;        // 2 pi / n for a uniform table, else 0 (rad)
 };
 
 enum class OverlapStatus {
@@ -76,12 +81,17 @@ struct Overlap {
   Vec2 contact_point = Vec2::Zero();  // where the contact forces act
 };
 
-// The overlap of polygons i and j. Cost: O(log n_i + log n_j) to find the
-// edges facing the lens where the two bounding circles overlap, then
-// O(k_i k_j) for the k edges in those windows (one to three for a shallow
-// contact, whatever the number of corners). No allocation, no trigonometric
-// function call.
+// The overlap of polygons i and j. Cost: O(1) for a regular polygon
+// (O(log n) otherwise) to find the edges facing the lens where the two
+// bounding circles overlap, then O(k_i k_j) for the k edges in those windows
+// (one to three for a shallow contact, whatever the number of corners). No
+// allocation, no trigonometric function call.
 Overlap overlap(const PolygonView& i, const PolygonView& j);
+
+// 2 pi / n if the polar angles (as polar_angles returns them) advance in equal
+// steps to within 1e-9 rad, as the corners of a regular polygon about its
+// centre do; 0 otherwise.
+double uniform_angle_step(const double* angles, int n);
 
 // Fills `angles` (n entries) with the ascending, unwrapped polar angles of the
 // corners about `centre`, as PolygonView::polar_angle expects.

@@ -489,6 +489,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
     in.fail("inconsistent contents: " + std::to_string(payload_size - in.position()) +
             " bytes after the end tag, expected none");
   validate(c, in);
+  derive_angle_steps(c.particles, c.walls);  // derived data, not stored
   return c;
 }
 

@@ -83,6 +83,7 @@ Shape place(const std::vector<Vec2>& body, const Vec2& position, double rotation
   const int n = static_cast<int>(s.body.size());
   s.angles.resize(n);
   polar_angles(s.body.data(), n, Vec2::Zero(), s.angles.data());
+  s.angle_step = uniform_angle_step(s.angles.data(), n);
   const double c = std::cos(rotation), sn = std::sin(rotation);
   for (const Vec2& b : s.body) {
     s.world.push_back(position + rotate(b, c, sn));
@@ -101,6 +102,7 @@ Shape world_polygon(const std::vector<Vec2>& corners) {
   }
   s.angles.resize(corners.size());
   polar_angles(corners.data(), static_cast<int>(corners.size()), s.position, s.angles.data());
+  s.angle_step = uniform_angle_step(s.angles.data(), static_cast<int>(corners.size()));
   return s;
 }
 

@@ -20,6 +20,7 @@ struct Shape {
   Vec2 position = Vec2::Zero();
   double rotation = 0.0;
   double radius = 0.0;
+  double angle_step = 0.0;     // uniform_angle_step(angles), as the World sets it
 
   PolygonView view() const {
     PolygonView v;
@@ -29,6 +30,7 @@ struct Shape {
     v.radius = radius;
     v.polar_angle = angles.data();
     v.rotation = rotation;
+    v.angle_step = angle_step;
     return v;
   }
 };

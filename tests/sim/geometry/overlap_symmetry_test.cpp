@@ -256,24 +256,50 @@ TEST_P(OverlapSymmetry, RotatingBothPolygonsRotatesTheContactWithThem) {
   }
 }
 
-// overlap.h: the polar-angle table is a hint for the window search, which is
-// settled by exact comparisons. Without the table, or with one that is off by
-// a radian, the result is the same to the last bit.
-TEST_P(OverlapSymmetry, ThePolarAngleTableIsOnlyAHint) {
+// Bit-for-bit equality of two results.
+void expect_same(const Overlap& b, const Overlap& a, const std::string& where) {
+  EXPECT_EQ(b.status, a.status) << where;
+  EXPECT_EQ(b.overlap_area, a.overlap_area) << where;
+  EXPECT_EQ(b.overlap_centroid, a.overlap_centroid) << where;
+  EXPECT_EQ(b.crossing_count, a.crossing_count) << where;
+  EXPECT_EQ(b.s1, a.s1) << where;
+  EXPECT_EQ(b.s2, a.s2) << where;
+  EXPECT_EQ(b.contact_length, a.contact_length) << where;
+  EXPECT_EQ(b.normal, a.normal) << where;
+  EXPECT_EQ(b.contact_point, a.contact_point) << where;
+}
+
+// overlap.h: for a polygon without uniform steps the polar-angle table is a
+// hint for the window search, which is settled by exact comparisons. Without
+// the table, or with one that is off by a radian, the result is the same to
+// the last bit.
+TEST_P(OverlapSymmetry, ThePolarAngleTableIsOnlyAHintForTheSearch) {
   for (const Pair& p : pairs(GetParam(), kPairs)) {
-    const Overlap a = overlap(p.i.view(), p.j.view());
-    PolygonView vi = p.i.view(), vj = p.j.view();
+    PolygonView ui = p.i.view(), uj = p.j.view();
+    ui.angle_step = uj.angle_step = 0.0;  // the search, for every shape
+    const Overlap a = overlap(ui, uj);
+    PolygonView vi = ui, vj = uj;
     vi.polar_angle = nullptr;
     vj.rotation += 1.0;
-    const Overlap b = overlap(vi, vj);
-    const std::string where = "i = " + describe(p.i) + "\nj = " + describe(p.j);
-    EXPECT_EQ(b.status, a.status) << where;
-    EXPECT_EQ(b.overlap_area, a.overlap_area) << where;
-    EXPECT_EQ(b.crossing_count, a.crossing_count) << where;
-    EXPECT_EQ(b.s1, a.s1) << where;
-    EXPECT_EQ(b.s2, a.s2) << where;
-    EXPECT_EQ(b.normal, a.normal) << where;
-    EXPECT_EQ(b.contact_point, a.contact_point) << where;
+    expect_same(overlap(vi, vj), a, "i = " + describe(p.i) + "\nj = " + describe(p.j));
+  }
+}
+
+// overlap.h: the closed-form window of a regular polygon (an angle divided by
+// the step) may hold an edge more than the exact search's, never one less,
+// and an edge that meets nothing changes nothing: the result is the same to
+// the last bit as with the search.
+TEST_P(OverlapSymmetry, ClosedFormWindowOfRegularPolygonsGivesTheSearchedResult) {
+  int regular = 0;
+  for (const Pair& p : pairs(GetParam(), kPairs)) {
+    const PolygonView vi = p.i.view(), vj = p.j.view();
+    if (vi.angle_step > 0.0 && vj.angle_step > 0.0) ++regular;
+    PolygonView si = vi, sj = vj;
+    si.angle_step = sj.angle_step = 0.0;
+    expect_same(overlap(vi, vj), overlap(si, sj), "i = " + describe(p.i) + "\nj = " + describe(p.j));
+  }
+  if (!GetParam().slivers) {
+    EXPECT_EQ(regular, kPairs);  // the families of regular n-gons
   }
 }
 

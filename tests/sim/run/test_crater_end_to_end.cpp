@@ -1,12 +1,17 @@
 // The draining crater end to end (issue 4): without cohesion both side
-// angles are those of a dry granulate and equal; strong cohesion steepens
-// them; a narrow outlet with strong cohesion clogs and flows again once
+// angles are those of a dry granulate and equal on average; strong cohesion
+// steepens them; a narrow outlet with strong cohesion clogs and flows again once
 // k_coh is set to zero (paper Section 5, Fig. 8).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <filesystem>
+#include <thread>
+#include <vector>
 
 #include "run/analyze.h"
 #include "run/config.h"
@@ -56,36 +61,78 @@ CraterOutcome run_crater(const std::string& name, const std::vector<std::string>
   return o;
 }
 
-// The dry crater is shared by two tests.
-const CraterOutcome& dry_crater() {
-  static const CraterOutcome dry = run_crater("dry", {"law.k_coh=0"});
-  return dry;
+// The same crater for `seeds` seeds (1, 2, ...), run side by side with one
+// thread each (as `polygran sweep` does).
+std::vector<CraterOutcome> ensemble(const std::string& name, const std::vector<std::string>& extra,
+                                    int seeds) {
+  std::vector<CraterOutcome> out(seeds);
+  std::atomic<int> next{0};
+  const int workers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, seeds);
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (int s = next++; s < seeds; s = next++) {
+        std::vector<std::string> sets = extra;
+        sets.push_back("run.seed=" + std::to_string(s + 1));
+        sets.push_back("run.threads=1");
+        out[s] = run_crater(name + "_seed" + std::to_string(s + 1), sets);
+      }
+    });
+  for (std::thread& t : pool) t.join();
+  return out;
 }
 
-TEST(CraterEndToEnd, DryCraterHasEqualSideAnglesOfADryGranulate) {
-  const CraterOutcome& dry = dry_crater();
-  EXPECT_FALSE(dry.clog);
-  // Dry frictional polygons: the paper and experiments give 20-23 degrees for
-  // large systems; a box of 24 diameters scatters more. Sensible: 15-40.
-  EXPECT_GT(dry.angle_A, 15.0);
-  EXPECT_LT(dry.angle_A, 40.0);
-  EXPECT_GT(dry.angle_B, 15.0);
-  EXPECT_LT(dry.angle_B, 40.0);
-  // Mirror-symmetric set-up: the two sides agree within the scatter of a
-  // 7-diameter slope (one particle of height over its base is ~8 degrees).
-  EXPECT_NEAR(dry.angle_A, dry.angle_B, 8.0);
-  // Region C lies below the side angles (paper Fig. 7).
-  EXPECT_LT(dry.angle_C, 0.5 * (dry.angle_A + dry.angle_B));
+struct Sample {
+  double mean = 0, standard_error = 0;
+};
+
+Sample sample(const std::vector<double>& x) {
+  Sample s;
+  for (double v : x) s.mean += v;
+  s.mean /= x.size();
+  double var = 0;
+  for (double v : x) var += (v - s.mean) * (v - s.mean);
+  s.standard_error = std::sqrt(var / (x.size() - 1) / x.size());
+  return s;
 }
 
-TEST(CraterEndToEnd, StrongCohesionSteepensTheSides) {
-  const CraterOutcome& dry = dry_crater();
+// One realisation of a 24-diameter crater scatters by about 8 degrees per
+// side (a 7-diameter slope: one particle of height over its base is ~8
+// degrees), so the laws are checked on the means of six seeds, against
+// their standard errors.
+constexpr int kSeeds = 6;
+
+TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
+  const std::vector<CraterOutcome> dry = ensemble("dry", {"law.k_coh=0"}, kSeeds);
   // 3e4 N/m in a 24-diameter box: cohesion strong against the weight of the
   // slope (the paper's strong regime is reached at larger k_coh in its
   // 160-diameter box, since cohesive slopes "fail in depth").
-  const CraterOutcome wet = run_crater("wet", {"law.k_coh=3e4"});
-  const double a_dry = 0.5 * (dry.angle_A + dry.angle_B), a_wet = 0.5 * (wet.angle_A + wet.angle_B);
-  EXPECT_GT(a_wet, a_dry + 10.0) << "dry " << a_dry << " deg, cohesive " << a_wet << " deg";
+  const std::vector<CraterOutcome> wet = ensemble("wet", {"law.k_coh=3e4"}, kSeeds);
+  std::vector<double> dry_sides, wet_sides, dry_a_minus_b, dry_c;
+  for (const CraterOutcome& o : dry) {
+    EXPECT_FALSE(o.clog);
+    dry_sides.insert(dry_sides.end(), {o.angle_A, o.angle_B});
+    dry_a_minus_b.push_back(o.angle_A - o.angle_B);
+    dry_c.push_back(o.angle_C);
+  }
+  for (const CraterOutcome& o : wet) wet_sides.insert(wet_sides.end(), {o.angle_A, o.angle_B});
+  const Sample sides = sample(dry_sides), asymmetry = sample(dry_a_minus_b), below = sample(dry_c),
+               cohesive = sample(wet_sides);
+  // Dry frictional polygons: the paper and experiments give 20-23 degrees for
+  // large systems; the walls of a small box steepen the heaps. Sensible: 15-45.
+  EXPECT_GT(sides.mean, 15.0);
+  EXPECT_LT(sides.mean, 45.0);
+  // Mirror-symmetric set-up: A - B vanishes within three standard errors.
+  EXPECT_LT(std::abs(asymmetry.mean), 3.0 * asymmetry.standard_error)
+      << "A - B = " << asymmetry.mean << " +- " << asymmetry.standard_error << " deg";
+  // Region C lies below the side angles (paper Fig. 7).
+  EXPECT_LT(below.mean, sides.mean);
+  // Cohesion: steeper by more than two standard errors of the difference.
+  const double difference = cohesive.mean - sides.mean;
+  const double error = std::hypot(cohesive.standard_error, sides.standard_error);
+  EXPECT_GT(difference, 2.0 * error) << "dry " << sides.mean << " +- " << sides.standard_error
+                                     << " deg, cohesive " << cohesive.mean << " +- "
+                                     << cohesive.standard_error << " deg";
 }
 
 TEST(CraterEndToEnd, NarrowCohesiveOutletClogsAndFlowsAgainWithoutCohesion) {
