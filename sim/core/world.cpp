@@ -202,7 +202,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       const Contact* old = previous_contacts_.find(i, j);
       const ContactForces f =
           contact_forces(g, motion(i), motion(j), old ? old->spring : 0.0, dt, law);
-      Contact& c = scratch.contacts.emplace_back();
+      Contact& c = scratch.list[kPairs].emplace_back();
       c.i = i;
       c.j = j;
       record(c, g, f, old);
@@ -235,7 +235,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       fixed.centre = wall.centre;
       const Contact* old = previous_wall_contacts_.find(i, w);
       const ContactForces f = contact_forces(g, motion(i), fixed, old ? old->spring : 0.0, dt, law);
-      Contact& c = scratch.wall_contacts.emplace_back();
+      Contact& c = scratch.list[kWalls].emplace_back();
       c.i = i;
       c.j = w;
       record(c, g, f, old);
@@ -243,18 +243,33 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
   }
 }
 
-void World::merge(ContactList& list, std::vector<Contact> ThreadScratch::*part) {
+// The per-thread contact lists joined into one list sorted by i, in two
+// halves. gather_begin (one thread) places each thread's share and sizes the
+// list (its buffer is the one of two steps ago, about as long, so resizing
+// constructs few records). gather_share (every thread, for its own
+// particles) copies its contacts to their place and indexes them, so each
+// thread's contacts stay in the cache of the core that found them and will
+// read them as history next step.
+void World::gather_begin(ContactList& list, Part part) {
   std::size_t total = 0;
-  for (const ThreadScratch& s : scratch_) total += (s.*part).size();
-  list.items.clear();
-  list.items.reserve(total);
-  for (const ThreadScratch& s : scratch_)
-    list.items.insert(list.items.end(), (s.*part).begin(), (s.*part).end());
+  for (ThreadScratch& s : scratch_) {
+    s.offset[part] = total;
+    total += s.list[part].size();
+  }
+  list.items.resize(total);
   const int n = particles_.size();
-  list.first.assign(n, 0);
-  list.count.assign(n, 0);
-  for (int c = list.size() - 1; c >= 0; --c) {
-    list.first[list.items[c].i] = c;
+  list.first.resize(n);
+  list.count.resize(n);
+}
+
+void World::gather_share(ContactList& list, Part part, int t, int begin, int end) {
+  const std::vector<Contact>& mine = scratch_[t].list[part];
+  const std::size_t start = scratch_[t].offset[part];
+  std::copy(mine.begin(), mine.end(), list.items.begin() + start);
+  std::fill(list.count.begin() + begin, list.count.begin() + end, 0);
+  std::fill(list.first.begin() + begin, list.first.begin() + end, 0);  // 0 where count is 0
+  for (std::size_t c = start + mine.size(); c-- > start;) {
+    list.first[list.items[c].i] = static_cast<int>(c);
     ++list.count[list.items[c].i];
   }
 }
@@ -294,21 +309,33 @@ void World::compute_forces() {
   std::swap(previous_wall_contacts_, wall_contacts_);
   cells_.build(particles_.position, max_radius_);
 
+  bool failed = false;
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
     int begin, end;
     share(n, t, nt, begin, end);
     ThreadScratch& s = scratch_[t];
-    s.contacts.clear();
-    s.wall_contacts.clear();
+    s.list[kPairs].clear();
+    s.list[kWalls].clear();
     s.error.clear();
     evaluate_pairs(begin, end, s);
+#pragma omp barrier
+#pragma omp single
+    {
+      for (const ThreadScratch& x : scratch_) failed = failed || !x.error.empty();
+      if (!failed) {
+        gather_begin(contacts_, kPairs);
+        gather_begin(wall_contacts_, kWalls);
+      }
+    }
+    if (!failed) {
+      gather_share(contacts_, kPairs, t, begin, end);
+      gather_share(wall_contacts_, kWalls, t, begin, end);
+    }
   }
   for (const ThreadScratch& s : scratch_)
     if (!s.error.empty()) throw SimulationError(s.error);
-  merge(contacts_, &ThreadScratch::contacts);
-  merge(wall_contacts_, &ThreadScratch::wall_contacts);
 
   // Contacts where each particle is the j side, in contact order (counting sort).
   incoming_first_.assign(n + 1, 0);

@@ -91,15 +91,21 @@ class World {
   double potential_energy() const;  // gravitational, relative to y = 0
 
  private:
-  struct ThreadScratch {
-    std::vector<Contact> contacts, wall_contacts;
+  // The two contact lists a step builds: particle pairs and particle-wall.
+  enum Part { kPairs = 0, kWalls = 1 };
+  // One per thread, each on its own cache lines: the threads append to their
+  // vectors all through a step, and sharing a line would serialise them.
+  struct alignas(64) ThreadScratch {
+    std::vector<Contact> list[2];  // this thread's contacts, by Part
+    std::size_t offset[2] = {0, 0};  // where they start in the joined lists
     std::vector<int> cursor;
     std::string error;
   };
 
   int thread_count() const;
   void evaluate_pairs(int begin, int end, ThreadScratch& scratch);
-  void merge(ContactList& list, std::vector<Contact> ThreadScratch::*part);
+  void gather_begin(ContactList& list, Part part);
+  void gather_share(ContactList& list, Part part, int t, int begin, int end);
   void accumulate(int begin, int end);
   void check_motion(int begin, int end, std::string& error) const;
 
