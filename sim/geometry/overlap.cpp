@@ -75,11 +75,15 @@ EdgeWindow regular_window(const PolygonView& p, double direction, double c, doub
   constexpr double kInvTwoPi = 1.0 / kTwoPi;
   const int n = p.n;
   const double half = (s <= c ? s / c : rough_atan2(s, c) + kSlack) + kSlack;
+  // Into [0, 2 pi): truncation, then a turn added to what is negative.
   double alpha = direction - p.rotation - p.polar_angle[0];
-  alpha -= kTwoPi * std::floor(alpha * kInvTwoPi);  // into [0, 2 pi)
+  alpha -= kTwoPi * static_cast<double>(static_cast<long long>(alpha * kInvTwoPi));
+  alpha += alpha < 0.0 ? kTwoPi : 0.0;
   const double corners_per_radian = n * kInvTwoPi;
   const double lo = (alpha - half) * corners_per_radian, hi = (alpha + half) * corners_per_radian;
-  const int first = static_cast<int>(std::floor(lo)), last = static_cast<int>(std::ceil(hi));
+  // floor(lo) and ceil(hi) by truncating positive numbers: the half-angle is
+  // below 90 degrees + slack, so lo > -n and hi < 2 n.
+  const int first = static_cast<int>(lo + n) - n, last = 2 * n - static_cast<int>(2 * n - hi);
   if (last - first >= n) return {0, n, true};
   return {first < 0 ? first + n : (first >= n ? first - n : first), last - first, false};
 }
@@ -124,7 +128,8 @@ EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double direction, do
   constexpr double kPad = 1e-9;
   const double cw = c - kPad * s, sw = s + kPad * c;
   if (!(cw > 1e-6)) return {0, n, true};  // a cone of half the plane or more
-  if (p.angle_step > 0.0) return regular_window(p, direction, cw, sw);
+  // (The closed form reduces the rotation by truncation to an integer.)
+  if (p.angle_step > 0.0 && std::abs(p.rotation) < 1e15) return regular_window(p, direction, cw, sw);
   const Vec2 lo(cw * u.x() + sw * u.y(), cw * u.y() - sw * u.x());  // u turned by -a
   const Vec2 hi(cw * u.x() - sw * u.y(), cw * u.y() + sw * u.x());  // u turned by +a
   const Vec2& centre = p.centre;
@@ -288,11 +293,13 @@ struct LocalFrame {
 };
 
 // A crossing of i's window edge e with j's window edge f (local indices):
-// x = P[e] + t E[e] = Q[f] + u F[f].
+// x = P[e] + t E[e] = Q[f] + u F[f], u = s0 / (s0 - s1) from the sides s0, s1
+// of the ends of f with respect to e (computed only where needed).
 struct Crossing {
   Vec2 x;
   int e, f;
-  double t, u;
+  double t, s0, s1;
+  double u() const { return s0 / (s0 - s1); }
 };
 
 constexpr int kMaxCrossings = 2 * kMaxCorners;
@@ -315,7 +322,7 @@ bool two_crossing_overlap(const LocalFrame& L, const Crossing& a, const Crossing
   // i's chain runs forward from the entry to the exit, j's from the exit to
   // the entry; within a window that is not the whole polygon neither wraps.
   if (exit->e < in->e || (exit->e == in->e && !(exit->t > in->t))) return false;
-  if (in->f < exit->f || (in->f == exit->f && !(in->u > exit->u))) return false;
+  if (in->f < exit->f || (in->f == exit->f && !((in->x - exit->x).dot(L.F[in->f]) > 0.0))) return false;
   // i's corners on its chain must be strictly inside j (beyond tol of every
   // window edge), as the general path's own test would find them. j's corners
   // on its chain were checked against i's edges by the crossing loop.
@@ -382,7 +389,8 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   const double ri = padded_radius(pi), rj = padded_radius(pj);
   if (!(dist2 < (ri + rj) * (ri + rj))) return Overlap();  // bounding circles apart
   const double dist = std::sqrt(dist2);
-  const Vec2 u = dist > 0.0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
+  const double inv_dist = 1.0 / dist;
+  const Vec2 u = dist > 0.0 ? Vec2(inv_dist * d) : Vec2(1.0, 0.0);
 
   LocalFrame L;
   const double direction = rough_atan2(u.y(), u.x());  // of u; -u points the other way
@@ -392,7 +400,7 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   L.ri = ri;
   L.rj = rj;
   // Local frame: the origin is the middle of the lens on the line of centres.
-  L.origin = dist > 0.0 ? Vec2(pi.centre + (0.5 * (ri - rj + dist) / dist) * d) : pi.centre;
+  L.origin = dist > 0.0 ? Vec2(pi.centre + (0.5 * (ri - rj + dist) * inv_dist) * d) : pi.centre;
   load_corners(pi, L.wi, L.origin, L.P.data());
   load_corners(pj, L.wj, L.origin, L.Q.data());
   L.ci = pi.centre - L.origin;
@@ -440,7 +448,8 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
           near |= p0 * p0 <= L.tol_f[f] || p1 * p1 <= L.tol_f[f];
           Crossing& x = crossing[crossings++];
           x.t = p0 / (p0 - p1);  // along i's edge e
-          x.u = s0 / (s0 - s1);  // along j's edge f
+          x.s0 = s0;
+          x.s1 = s1;
           x.x = a + x.t * Ee;
           x.e = e;
           x.f = f;
@@ -499,7 +508,7 @@ Overlap general_overlap(const PolygonView& pi, const PolygonView& pj, const Loca
     x.on_i = x.on_j = x.near_i = x.near_j = EdgeSet::none();
     x.on_i.add(c.e);
     x.on_j.add(c.f);
-    const double t = c.t, u = c.u;
+    const double t = c.t, u = c.u();
     const double e2 = L.E[c.e].squaredNorm(), f2 = F[c.f].squaredNorm();
     (t == 0.0 ? x.on_i : x.near_i).add(t * t * e2 <= tol2 ? edge_before(wi, c.e) : -1);
     (t == 1.0 ? x.on_i : x.near_i).add((1.0 - t) * (1.0 - t) * e2 <= tol2 ? edge_after(wi, c.e + 1) : -1);
