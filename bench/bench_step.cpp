@@ -7,10 +7,13 @@
 // A pile of 2,000 particles is settled once (0.25 s of simulated time) and
 // cached as a checkpoint in $TMPDIR; larger piles are side-by-side copies of
 // it in one wide box, so every size has the same contacts per particle.
+// BM_BroadPhase times the linked cells alone on the same piles.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
 
+#include "contacts/linked_cells.h"
 #include "core/world.h"
 #include "geometry/polygon.h"
 #include "io/checkpoint.h"
@@ -90,6 +93,26 @@ void BM_Step(benchmark::State& state) {
   state.counters["threads"] = threads;
   state.counters["k_coh"] = k_coh;
 }
+
+// The broad phase alone: the linked cells rebuilt and every pair with
+// overlapping bounding circles enumerated, as one step does.
+void BM_BroadPhase(benchmark::State& state) {
+  const World w = pile(static_cast<int>(state.range(0)), 1, 0.0);
+  const Particles& p = w.particles();
+  LinkedCells cells;
+  std::int64_t pairs = 0;
+  for (auto _ : state) {
+    cells.build(p.position, p.radius);
+    for (int i = 0; i < p.size(); ++i) cells.for_each_neighbour(i, [&](int) { ++pairs; });
+  }
+  benchmark::DoNotOptimize(pairs);
+  state.SetItemsProcessed(state.iterations() * p.size());
+  state.counters["particles"] = p.size();
+  state.counters["candidate_pairs_per_particle"] =
+      static_cast<double>(pairs) / (static_cast<double>(state.iterations()) * p.size());
+}
+
+BENCHMARK(BM_BroadPhase)->ArgName("tiles")->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Step)
     ->ArgNames({"tiles", "threads", "k_coh"})

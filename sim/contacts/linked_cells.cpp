@@ -7,15 +7,17 @@
 
 namespace polygran {
 
-void LinkedCells::build(const std::vector<Vec2>& position, double max_radius) {
+void LinkedCells::build(const std::vector<Vec2>& position, const std::vector<double>& radius) {
   const int n = static_cast<int>(position.size());
+  double max_radius = 0.0;
+  for (double r : radius) max_radius = std::max(max_radius, r);
   Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
   for (const Vec2& x : position) {
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
   if (n == 0) lo = hi = Vec2::Zero();
-  cell_size_ = 2.0 * max_radius;
+  cell_size_ = n > 0 ? 2.0 * max_radius : 1.0;
   origin_ = lo;
   nx_ = static_cast<int>((hi.x() - lo.x()) / cell_size_) + 1;
   ny_ = static_cast<int>((hi.y() - lo.y()) / cell_size_) + 1;
@@ -43,7 +45,16 @@ void LinkedCells::build(const std::vector<Vec2>& position, double max_radius) {
   // Filling in index order keeps each cell's particles sorted by index.
   std::vector<int>& cursor = scratch_;
   cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (int p = 0; p < n; ++p) cell_items_[cursor[cell_of_[p]]++] = p;
+  slot_.resize(n);
+  cell_position_.resize(n);
+  cell_radius_.resize(n);
+  for (int p = 0; p < n; ++p) {
+    const int k = cursor[cell_of_[p]]++;
+    cell_items_[k] = p;
+    slot_[p] = k;
+    cell_position_[k] = position[p];
+    cell_radius_[k] = radius[p];
+  }
 }
 
 }  // namespace polygran

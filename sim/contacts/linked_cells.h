@@ -5,6 +5,7 @@
 // cells. Building is a counting sort, O(N); a query visits 3 x 3 cells.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "geometry/vec2.h"
@@ -13,29 +14,29 @@ namespace polygran {
 
 class LinkedCells {
  public:
-  // Sorts the particles into cells covering their bounding box.
-  void build(const std::vector<Vec2>& position, double max_radius);
+  // Sorts the particles into cells covering their bounding box, of side the
+  // largest bounding diameter, and keeps a copy of the positions and radii in
+  // cell order, so that a query reads its neighbours from contiguous memory.
+  void build(const std::vector<Vec2>& position, const std::vector<double>& radius);
 
   // Calls f(j) for every particle j > i whose bounding circle overlaps i's,
-  // in a fixed order (cells row by row, then particle index).
+  // in a fixed order (cells row by row, then particle index), as of the last
+  // build.
   template <class F>
-  void for_each_neighbour(int i, const std::vector<Vec2>& position,
-                          const std::vector<double>& radius, F&& f) const {
-    const Vec2& x = position[i];
+  void for_each_neighbour(int i, F&& f) const {
+    const Vec2 x = cell_position_[slot_[i]];
+    const double ri = cell_radius_[slot_[i]];
     const int cx = cell_x(x), cy = cell_y(x);
     for (int dy = -1; dy <= 1; ++dy) {
       const int y = cy + dy;
       if (y < 0 || y >= ny_) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int xx = cx + dx;
-        if (xx < 0 || xx >= nx_) continue;
-        const int c = y * nx_ + xx;
-        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const int j = cell_items_[k];
-          if (j <= i) continue;
-          const double reach = radius[i] + radius[j];
-          if ((position[j] - x).squaredNorm() < reach * reach) f(j);
-        }
+      // The three cells of a row are adjacent in cell order: one range.
+      const int c0 = y * nx_ + std::max(cx - 1, 0), c1 = y * nx_ + std::min(cx + 1, nx_ - 1);
+      for (int k = cell_start_[c0]; k < cell_start_[c1 + 1]; ++k) {
+        const int j = cell_items_[k];
+        if (j <= i) continue;
+        const double reach = ri + cell_radius_[k];
+        if ((cell_position_[k] - x).squaredNorm() < reach * reach) f(j);
       }
     }
   }
@@ -51,7 +52,10 @@ class LinkedCells {
   int nx_ = 0, ny_ = 0;
   std::vector<int> cell_start_;  // size nx*ny + 1
   std::vector<int> cell_items_;  // particle indices, sorted by cell then index
+  std::vector<Vec2> cell_position_;    // position of cell_items_[k]
+  std::vector<double> cell_radius_;    // radius of cell_items_[k]
   std::vector<int> cell_of_;     // cell of each particle
+  std::vector<int> slot_;        // where each particle sits in cell_items_
   std::vector<int> scratch_;     // fill cursors, kept to avoid reallocation
 };
 

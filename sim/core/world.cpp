@@ -60,7 +60,6 @@ int World::add_particle(const std::vector<Vec2>& corners, double density, const 
                Vec2::Zero(), p.polar_angle.data() + p.corner_begin.back());
   p.angle_step.push_back(uniform_angle_step(p.polar_angle.data() + p.corner_begin.back(),
                                             p.corner_count.back()));
-  max_radius_ = std::max(max_radius_, radius);
   info_.id.push_back(index);
   info_.layer.push_back(layer);
   forces_valid_ = false;
@@ -99,8 +98,6 @@ void World::restore(Particles particles, ParticleInfo info, std::vector<Wall> wa
   wall_contacts_ = std::move(wall_contacts);
   time_ = time;
   step_ = step;
-  max_radius_ = 0.0;
-  for (double r : particles_.radius) max_radius_ = std::max(max_radius_, r);
   derive_angle_steps(particles_, walls_);
   particles_.world_corners.resize(particles_.body_corners.size());
   place_corners(particles_, 0, particles_.size());
@@ -180,7 +177,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
   };
   for (int i = begin; i < end && scratch.error.empty(); ++i) {
     const PolygonView vi = p.view(i);
-    cells_.for_each_neighbour(i, p.position, p.radius, [&](int j) {
+    cells_.for_each_neighbour(i, [&](int j) {
       const Overlap g = overlap(vi, p.view(j));
       if (g.status == OverlapStatus::separate) return;
       if (g.status == OverlapStatus::contained) {
@@ -307,7 +304,7 @@ void World::compute_forces() {
   if (static_cast<int>(scratch_.size()) != nt) scratch_.resize(nt);
   std::swap(previous_contacts_, contacts_);
   std::swap(previous_wall_contacts_, wall_contacts_);
-  cells_.build(particles_.position, max_radius_);
+  cells_.build(particles_.position, particles_.radius);
 
   bool failed = false;
 #pragma omp parallel num_threads(nt)

@@ -118,7 +118,6 @@ class World {
   LinkedCells cells_;
   std::vector<ThreadScratch> scratch_;
   std::vector<int> incoming_first_, incoming_;  // contacts where p is the j side
-  double max_radius_ = 0.0;
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool forces_valid_ = false;

@@ -98,11 +98,11 @@ TEST(LinkedCells, FindEveryPairOfOverlappingBoundingCircles) {
     r[k] = 0.5e-3 * (0.75 + 0.5 * u(rng));
   }
   LinkedCells cells;
-  cells.build(x, 1.25 * 0.5e-3);
+  cells.build(x, r);
   long found = 0, expected = 0;
   for (int i = 0; i < n; ++i) {
     std::vector<int> near;
-    cells.for_each_neighbour(i, x, r, [&](int j) { near.push_back(j); });
+    cells.for_each_neighbour(i, [&](int j) { near.push_back(j); });
     found += static_cast<long>(near.size());
     for (int j = i + 1; j < n; ++j) {
       const bool overlap = (x[i] - x[j]).norm() < r[i] + r[j];
