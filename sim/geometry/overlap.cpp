@@ -67,9 +67,10 @@ inline double rough_atan2(double y, double x) {
 // ceil((alpha + a) / step) - 1, alpha the polar angle of u. `direction` is
 // alpha from rough_atan2 (largest error 0.0038 rad on a scan of 2e7 angles);
 // a is bounded from above by tan a = s / c (beyond 45 degrees by rough_atan2
-// plus its error); the cone is widened by kSlack against the error of alpha and the
-// rounding of the world corners, so the window may hold an edge more than
-// needed, never one less. (c, s): cosine and sine of the half-angle, c > 0.
+// plus its error); the cone is widened by kSlack against the error of alpha
+// and the rounding of the world corners, so the window may hold an edge more
+// than needed, never one less. (c, s): cosine and sine of the half-angle,
+// c > 0.
 EdgeWindow regular_window(const PolygonView& p, double direction, double c, double s) {
   constexpr double kSlack = 0.01;  // rad
   constexpr double kInvTwoPi = 1.0 / kTwoPi;
@@ -82,10 +83,10 @@ EdgeWindow regular_window(const PolygonView& p, double direction, double c, doub
   const double corners_per_radian = n * kInvTwoPi;
   const double lo = (alpha - half) * corners_per_radian, hi = (alpha + half) * corners_per_radian;
   // floor(lo) and ceil(hi) by truncating positive numbers: the half-angle is
-  // below 90 degrees + slack, so lo > -n and hi < 2 n.
+  // below 90 degrees + slack and alpha below 2 pi, so -n < lo < n, hi < 2 n.
   const int first = static_cast<int>(lo + n) - n, last = 2 * n - static_cast<int>(2 * n - hi);
   if (last - first >= n) return {0, n, true};
-  return {first < 0 ? first + n : (first >= n ? first - n : first), last - first, false};
+  return {first < 0 ? first + n : first, last - first, false};
 }
 
 // The edges of p that can meet the lens D_p ∩ D_o of p's (padded) bounding
@@ -322,10 +323,12 @@ bool two_crossing_overlap(const LocalFrame& L, const Crossing& a, const Crossing
   // i's chain runs forward from the entry to the exit, j's from the exit to
   // the entry; within a window that is not the whole polygon neither wraps.
   if (exit->e < in->e || (exit->e == in->e && !(exit->t > in->t))) return false;
-  if (in->f < exit->f || (in->f == exit->f && !((in->x - exit->x).dot(L.F[in->f]) > 0.0))) return false;
+  if (in->f < exit->f || (in->f == exit->f && !((in->x - exit->x).dot(L.F[in->f]) > 0.0)))
+    return false;
   // i's corners on its chain must be strictly inside j (beyond tol of every
   // window edge), as the general path's own test would find them. j's corners
-  // on its chain were checked against i's edges by the crossing loop.
+  // were all found beyond tol of i's edge lines by the crossing loop (`near`),
+  // so their sides, and with them the topology above, are not in doubt.
   for (int c = in->e + 1; c <= exit->e; ++c)
     for (int f = 0; f < L.kj; ++f) {
       const double sv = cross(L.F[f], L.P[c] - L.Q[f]);
