@@ -194,5 +194,28 @@ TEST(PolarAngles, AreAscendingAndUnwrappedFromCornerZero) {
   }
 }
 
+// uniform_angle_step: 2 pi / n for the corners of a regular polygon about its
+// centre, whatever its phase (the closed-form edge window relies on it), and 0
+// for corners at unequal angles: a rectangle, or a regular polygon with one
+// corner moved by 1e-6 rad, or seen from a point off its centre.
+TEST(UniformAngleStep, IsTwoPiOverNForRegularPolygonsOnly) {
+  for (int n : {3, 4, 15, 63})
+    for (double phase : {0.0, 3.1, -3.1, 10.0}) {
+      const std::vector<Vec2> p = regular_polygon(n, 1e-3, phase);
+      std::vector<double> a(n);
+      polar_angles(p.data(), n, Vec2::Zero(), a.data());
+      EXPECT_DOUBLE_EQ(uniform_angle_step(a.data(), n), 2 * M_PI / n) << n << " " << phase;
+      polar_angles(p.data(), n, Vec2(1e-5, 0.0), a.data());
+      EXPECT_EQ(uniform_angle_step(a.data(), n), 0.0) << n << " " << phase;
+      polar_angles(p.data(), n, Vec2::Zero(), a.data());
+      a[n / 2] += 1e-6;
+      EXPECT_EQ(uniform_angle_step(a.data(), n), 0.0) << n << " " << phase;
+    }
+  const std::vector<Vec2> r = rectangle(0.0, 0.0, 2e-3, 1e-3);
+  std::vector<double> a(4);
+  polar_angles(r.data(), 4, Vec2(1e-3, 0.5e-3), a.data());
+  EXPECT_EQ(uniform_angle_step(a.data(), 4), 0.0);
+}
+
 }  // namespace
 }  // namespace polygran
