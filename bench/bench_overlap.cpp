@@ -121,17 +121,29 @@ const char* placement_name(int p) {
   return p == kShallow ? "shallow" : (p == kDeep ? "deep" : "near_miss");
 }
 
-void BM_Overlap(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const std::vector<Pair>& ps = pairs(n, static_cast<int>(state.range(1)));
-  std::vector<PolygonView> vi, vj;
-  for (const Pair& p : ps) {
-    vi.push_back(p.i.view());
-    vj.push_back(p.j.view());
+// The benchmark's 1,024 pairs (range 0: corners, range 1: placement) as
+// views, with the bounding radii scaled by `radius_scale`.
+struct Views {
+  std::vector<PolygonView> i, j;
+};
+
+Views views(const benchmark::State& state, double radius_scale = 1.0) {
+  Views v;
+  for (const Pair& p : pairs(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)))) {
+    v.i.push_back(p.i.view());
+    v.j.push_back(p.j.view());
+    v.i.back().radius *= radius_scale;
+    v.j.back().radius *= radius_scale;
   }
+  return v;
+}
+
+// Times `contact(i, j)` cycling through the pairs: pairs per second.
+template <class Contact>
+void time_pairs(benchmark::State& state, const Views& v, Contact contact) {
   std::size_t k = 0;
   for (auto _ : state) {
-    Overlap o = overlap(vi[k], vj[k]);
+    auto o = contact(v.i[k], v.j[k]);
     benchmark::DoNotOptimize(o);
     k = (k + 1) & 1023;
   }
@@ -139,28 +151,17 @@ void BM_Overlap(benchmark::State& state) {
   state.SetLabel(placement_name(static_cast<int>(state.range(1))));
 }
 
+void BM_Overlap(benchmark::State& state) {
+  time_pairs(state, views(state), [](const PolygonView& i, const PolygonView& j) { return overlap(i, j); });
+}
+
 // overlap() itself with the angular windows defeated: bounding radii ten
 // times too large put each centre inside the other's circle, so every edge
 // of both polygons is tested against every edge (the same arithmetic
-// otherwise). It isolates what the window search saves.
+// otherwise). It isolates what the windows save.
 void BM_OverlapAllEdges(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const std::vector<Pair>& ps = pairs(n, static_cast<int>(state.range(1)));
-  std::vector<PolygonView> vi, vj;
-  for (const Pair& p : ps) {
-    vi.push_back(p.i.view());
-    vj.push_back(p.j.view());
-    vi.back().radius *= 10.0;
-    vj.back().radius *= 10.0;
-  }
-  std::size_t k = 0;
-  for (auto _ : state) {
-    Overlap o = overlap(vi[k], vj[k]);
-    benchmark::DoNotOptimize(o);
-    k = (k + 1) & 1023;
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(placement_name(static_cast<int>(state.range(1))));
+  time_pairs(state, views(state, 10.0),
+             [](const PolygonView& i, const PolygonView& j) { return overlap(i, j); });
 }
 
 // The brute-force baseline: clip all of i by every edge of j, then the area,
@@ -227,29 +228,16 @@ BruteResult brute_force(const PolygonView& pi, const PolygonView& pj) {
 }
 
 void BM_BruteForce(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const std::vector<Pair>& ps = pairs(n, static_cast<int>(state.range(1)));
-  std::vector<PolygonView> vi, vj;
-  for (const Pair& p : ps) {
-    vi.push_back(p.i.view());
-    vj.push_back(p.j.view());
-  }
+  const Views v = views(state);
   // The baseline must compute the same thing: its area agrees with overlap()'s.
-  for (std::size_t k = 0; k < ps.size(); ++k) {
-    const double a = overlap(vi[k], vj[k]).overlap_area, b = brute_force(vi[k], vj[k]).area;
+  for (std::size_t k = 0; k < v.i.size(); ++k) {
+    const double a = overlap(v.i[k], v.j[k]).overlap_area, b = brute_force(v.i[k], v.j[k]).area;
     if (std::abs(a - b) > 1e-9 * std::max(a, b) + 1e-24) {
       state.SkipWithError("the brute-force baseline disagrees with overlap()");
       return;
     }
   }
-  std::size_t k = 0;
-  for (auto _ : state) {
-    BruteResult r = brute_force(vi[k], vj[k]);
-    benchmark::DoNotOptimize(r);
-    k = (k + 1) & 1023;
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(placement_name(static_cast<int>(state.range(1))));
+  time_pairs(state, v, brute_force);
 }
 
 void Args(benchmark::internal::Benchmark* b) {

@@ -93,4 +93,16 @@ inline std::vector<Vec2> heap_triangle(double x_peak, double y0, double left, do
   return {Vec2(x_peak - left, y0), Vec2(x_peak + right, y0), Vec2(x_peak, y0 + height)};
 }
 
+// A crater 0.2 m wide, floor at y = 0.1, outlet [0.09, 0.11], collecting floor at 0.
+inline CraterGeometry test_crater() {
+  CraterGeometry g;
+  g.x_left = 0.0;
+  g.x_right = 0.2;
+  g.y_floor = 0.1;
+  g.x_outlet_left = 0.09;
+  g.x_outlet_right = 0.11;
+  g.y_collect = 0.0;
+  return g;
+}
+
 }  // namespace polygran::analysis::test

@@ -135,13 +135,7 @@ TEST(FlowStop, ToleranceIgnoresSingleParticleJitter) {
 }
 
 TEST(OutflowCounts, BelowFloorAndAboveOutlet) {
-  CraterGeometry g;
-  g.x_left = 0.0;
-  g.x_right = 0.2;
-  g.y_floor = 0.1;
-  g.x_outlet_left = 0.09;
-  g.x_outlet_right = 0.11;
-  g.y_collect = 0.0;
+  const CraterGeometry g = test::test_crater();
   PolygonSoup s;
   for (const Vec2& c : {Vec2(0.1, 0.05), Vec2(0.02, 0.01), Vec2(0.1, 0.105), Vec2(0.1, 0.13),
                         Vec2(0.05, 0.105), Vec2(0.11, 0.105)}) {

@@ -44,13 +44,7 @@ struct OutputFixture : ::testing::Test {
 
 // A crater with a 30 degree slope in A, a 40 degree slope in B, and a heap in C.
 CraterMeasurements small_crater() {
-  CraterGeometry g;
-  g.x_left = 0.0;
-  g.x_right = 0.2;
-  g.y_floor = 0.1;
-  g.x_outlet_left = 0.09;
-  g.x_outlet_right = 0.11;
-  g.y_collect = 0.0;
+  const CraterGeometry g = test::test_crater();
   const double d = 0.004;
   PolygonSoup s = test::right_triangle(0.0, 0.1, 0.06, 0.06 * std::tan(kPi / 6), +1.0, 4);
   s.append(test::right_triangle(0.2, 0.1, 0.08, 0.08 * std::tan(2 * kPi / 9), -1.0, 4));

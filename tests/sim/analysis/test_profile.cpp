@@ -14,20 +14,10 @@ namespace {
 
 using test::kPi;
 using test::PolygonSoup;
+using test::test_crater;
 
 double deg2rad(double d) { return d * kPi / 180.0; }
 
-// A crater 0.2 m wide, floor at y = 0.1, outlet [0.09, 0.11], collecting floor at 0.
-CraterGeometry test_crater() {
-  CraterGeometry g;
-  g.x_left = 0.0;
-  g.x_right = 0.2;
-  g.y_floor = 0.1;
-  g.x_outlet_left = 0.09;
-  g.x_outlet_right = 0.11;
-  g.y_collect = 0.0;
-  return g;
-}
 
 // --- Region labels ------------------------------------------------------------
 

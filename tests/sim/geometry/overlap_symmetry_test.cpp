@@ -133,7 +133,11 @@ class OverlapSymmetry : public ::testing::TestWithParam<Family> {};
 // margin is worth seeing).
 struct Margin {
   double worst = 0.0;
-  void see(double diff, double bound) { worst = std::max(worst, diff / bound); }
+  // Expects diff <= bound and records how close it came.
+  void check(double diff, double bound, const std::string& where) {
+    EXPECT_LE(diff, bound) << where;
+    worst = std::max(worst, diff / bound);
+  }
   ~Margin() { std::cout << "[ margin   ] largest difference / bound: " << worst << "\n"; }
 };
 
@@ -156,21 +160,14 @@ TEST_P(OverlapSymmetry, SwappingIAndJReversesOnlyTheNormal) {
     ASSERT_EQ(a.status, OverlapStatus::overlapping) << where;
     ASSERT_EQ(s.status, a.status) << where;
     ASSERT_EQ(s.crossing_count, a.crossing_count) << where;
-    margin.see(std::abs((s.overlap_area) - (a.overlap_area)), b.area);
-    EXPECT_NEAR(s.overlap_area, a.overlap_area, b.area) << where;
-    margin.see(std::abs((s.contact_length) - (a.contact_length)), b.length);
-    EXPECT_NEAR(s.contact_length, a.contact_length, b.length) << where;
-    margin.see((s.contact_point - a.contact_point).norm(), b.contact);
-    EXPECT_LE((s.contact_point - a.contact_point).norm(), b.contact) << where;
-    margin.see((s.normal + a.normal).norm(), b.normal);
-    EXPECT_LE((s.normal + a.normal).norm(), b.normal) << where;
-    margin.see((s.overlap_centroid - a.overlap_centroid).norm(), b.point);
-    EXPECT_LE((s.overlap_centroid - a.overlap_centroid).norm(), b.point) << where;
+    margin.check(std::abs(s.overlap_area - a.overlap_area), b.area, where);
+    margin.check(std::abs(s.contact_length - a.contact_length), b.length, where);
+    margin.check((s.contact_point - a.contact_point).norm(), b.contact, where);
+    margin.check((s.normal + a.normal).norm(), b.normal, where);
+    margin.check((s.overlap_centroid - a.overlap_centroid).norm(), b.point, where);
     if (a.crossing_count == 2) {
-      margin.see((s.s1 - a.s2).norm(), b.point);
-    EXPECT_LE((s.s1 - a.s2).norm(), b.point) << where;
-      margin.see((s.s2 - a.s1).norm(), b.point);
-    EXPECT_LE((s.s2 - a.s1).norm(), b.point) << where;
+      margin.check((s.s1 - a.s2).norm(), b.point, where);
+      margin.check((s.s2 - a.s1).norm(), b.point, where);
     }
   }
   EXPECT_GT(compared, kPairs / 2);
@@ -193,21 +190,14 @@ TEST_P(OverlapSymmetry, TranslatingBothPolygonsMovesTheContactWithThem) {
                               describe(a) + "\ntranslated -> " + describe(t);
     ASSERT_EQ(t.status, a.status) << where;
     ASSERT_EQ(t.crossing_count, a.crossing_count) << where;
-    margin.see(std::abs((t.overlap_area) - (a.overlap_area)), b.area);
-    EXPECT_NEAR(t.overlap_area, a.overlap_area, b.area) << where;
-    margin.see(std::abs((t.contact_length) - (a.contact_length)), b.length);
-    EXPECT_NEAR(t.contact_length, a.contact_length, b.length) << where;
-    margin.see((t.contact_point - (a.contact_point + T)).norm(), b.contact);
-    EXPECT_LE((t.contact_point - (a.contact_point + T)).norm(), b.contact) << where;
-    margin.see((t.normal - a.normal).norm(), b.normal);
-    EXPECT_LE((t.normal - a.normal).norm(), b.normal) << where;
-    margin.see((t.overlap_centroid - (a.overlap_centroid + T)).norm(), b.point);
-    EXPECT_LE((t.overlap_centroid - (a.overlap_centroid + T)).norm(), b.point) << where;
+    margin.check(std::abs(t.overlap_area - a.overlap_area), b.area, where);
+    margin.check(std::abs(t.contact_length - a.contact_length), b.length, where);
+    margin.check((t.contact_point - (a.contact_point + T)).norm(), b.contact, where);
+    margin.check((t.normal - a.normal).norm(), b.normal, where);
+    margin.check((t.overlap_centroid - (a.overlap_centroid + T)).norm(), b.point, where);
     if (a.crossing_count == 2) {
-      margin.see((t.s1 - (a.s1 + T)).norm(), b.point);
-    EXPECT_LE((t.s1 - (a.s1 + T)).norm(), b.point) << where;
-      margin.see((t.s2 - (a.s2 + T)).norm(), b.point);
-    EXPECT_LE((t.s2 - (a.s2 + T)).norm(), b.point) << where;
+      margin.check((t.s1 - (a.s1 + T)).norm(), b.point, where);
+      margin.check((t.s2 - (a.s2 + T)).norm(), b.point, where);
     }
   }
   EXPECT_GT(compared, kPairs / 2);
@@ -235,21 +225,14 @@ TEST_P(OverlapSymmetry, RotatingBothPolygonsRotatesTheContactWithThem) {
                                 describe(p.j) + "\nunrotated -> " + describe(a) + "\nrotated -> " + describe(r);
       ASSERT_EQ(r.status, a.status) << where;
       ASSERT_EQ(r.crossing_count, a.crossing_count) << where;
-      margin.see(std::abs((r.overlap_area) - (a.overlap_area)), b.area);
-    EXPECT_NEAR(r.overlap_area, a.overlap_area, b.area) << where;
-      margin.see(std::abs((r.contact_length) - (a.contact_length)), b.length);
-    EXPECT_NEAR(r.contact_length, a.contact_length, b.length) << where;
-      margin.see((r.contact_point - R(a.contact_point)).norm(), b.contact);
-    EXPECT_LE((r.contact_point - R(a.contact_point)).norm(), b.contact) << where;
-      margin.see((r.normal - R(a.normal)).norm(), b.normal);
-    EXPECT_LE((r.normal - R(a.normal)).norm(), b.normal) << where;
-      margin.see((r.overlap_centroid - R(a.overlap_centroid)).norm(), b.point);
-    EXPECT_LE((r.overlap_centroid - R(a.overlap_centroid)).norm(), b.point) << where;
+      margin.check(std::abs(r.overlap_area - a.overlap_area), b.area, where);
+      margin.check(std::abs(r.contact_length - a.contact_length), b.length, where);
+      margin.check((r.contact_point - R(a.contact_point)).norm(), b.contact, where);
+      margin.check((r.normal - R(a.normal)).norm(), b.normal, where);
+      margin.check((r.overlap_centroid - R(a.overlap_centroid)).norm(), b.point, where);
       if (a.crossing_count == 2) {
-        margin.see((r.s1 - R(a.s1)).norm(), b.point);
-    EXPECT_LE((r.s1 - R(a.s1)).norm(), b.point) << where;
-        margin.see((r.s2 - R(a.s2)).norm(), b.point);
-    EXPECT_LE((r.s2 - R(a.s2)).norm(), b.point) << where;
+        margin.check((r.s1 - R(a.s1)).norm(), b.point, where);
+        margin.check((r.s2 - R(a.s2)).norm(), b.point, where);
       }
     }
     EXPECT_GT(compared, kPairs / 2);
