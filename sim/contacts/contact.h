@@ -12,23 +12,24 @@
 namespace polygran {
 
 struct Contact {
+  // What the next steps read (the accumulation of forces, the history of the
+  // pair) comes first, on the record's first cache line.
   int i = 0;  // particle index
   int j = 0;  // particle index (j > i), or wall index for a wall contact
+  Vec2 contact_point = Vec2::Zero();  // where the forces act
+  Vec2 force_on_j = Vec2::Zero(); // N, total (normal, cohesive, tangential)
+  double spring = 0.0;            // N, the Cundall-Strack spring (history)
+  double start_time = 0.0;        // s, when this pair came into contact
   // Geometry of this step (see geometry/overlap.h for the conventions).
   double overlap_area = 0.0;    // m^2
   double contact_length = 0.0;  // m
   Vec2 normal = Vec2::Zero();   // unit, from i to j
-  Vec2 contact_point = Vec2::Zero();  // where the forces act
   Vec2 s1 = Vec2::Zero(), s2 = Vec2::Zero();
   // Forces of this step, acting on j (on i they are the opposite).
   double normal_force = 0.0;      // N, repulsive part: elastic + damping, >= 0
   double cohesive_force = 0.0;    // N, attractive, = k_coh * contact_length
   double tangential_force = 0.0;  // N, along perp(normal), as applied
-  double spring = 0.0;            // N, the Cundall-Strack spring (history)
   bool sliding = false;           // at the Coulomb limit
-  Vec2 force_on_j = Vec2::Zero(); // N, total (normal, cohesive, tangential)
-  // History.
-  double start_time = 0.0;        // s, when this pair came into contact
 };
 
 // Contacts sorted by i, with the contacts of particle p in

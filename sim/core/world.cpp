@@ -241,34 +241,43 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
 }
 
 // The per-thread contact lists joined into one list sorted by i, in two
-// halves. gather_begin (one thread) places each thread's share and sizes the
-// list (its buffer is the one of two steps ago, about as long, so resizing
-// constructs few records). gather_share (every thread, for its own
-// particles) copies its contacts to their place and indexes them, so each
+// halves. gather_begin (one thread) takes thread 0's list as the joined one
+// (a swap: the first share is never copied) and sizes it; its buffer is the
+// one of three steps ago, about as long, so resizing constructs few records.
+// gather_share (every thread, for its own particles) copies its contacts to
+// their place (thread 0 has nothing to copy) and indexes them, so each
 // thread's contacts stay in the cache of the core that found them and will
 // read them as history next step.
 void World::gather_begin(ContactList& list, Part part) {
   std::size_t total = 0;
   for (ThreadScratch& s : scratch_) {
     s.offset[part] = total;
-    total += s.list[part].size();
+    s.found[part] = s.list[part].size();
+    total += s.found[part];
   }
+  list.items.swap(scratch_[0].list[part]);
   list.items.resize(total);
   const int n = particles_.size();
   list.first.resize(n);
   list.count.resize(n);
+  if (part == kPairs) pair_j_.resize(total);
 }
 
 void World::gather_share(ContactList& list, Part part, int t, int begin, int end) {
-  const std::vector<Contact>& mine = scratch_[t].list[part];
   const std::size_t start = scratch_[t].offset[part];
-  std::copy(mine.begin(), mine.end(), list.items.begin() + start);
+  const std::size_t stop = start + scratch_[t].found[part];
+  if (t > 0) {
+    const std::vector<Contact>& mine = scratch_[t].list[part];
+    std::copy(mine.begin(), mine.end(), list.items.begin() + start);
+  }
   std::fill(list.count.begin() + begin, list.count.begin() + end, 0);
   std::fill(list.first.begin() + begin, list.first.begin() + end, 0);  // 0 where count is 0
-  for (std::size_t c = start + mine.size(); c-- > start;) {
+  for (std::size_t c = stop; c-- > start;) {
     list.first[list.items[c].i] = static_cast<int>(c);
     ++list.count[list.items[c].i];
   }
+  if (part == kPairs)
+    for (std::size_t c = start; c < stop; ++c) pair_j_[c] = list.items[c].j;
 }
 
 void World::accumulate(int begin, int end) {
@@ -335,14 +344,15 @@ void World::compute_forces() {
     if (!s.error.empty()) throw SimulationError(s.error);
 
   // Contacts where each particle is the j side, in contact order (counting sort).
+  // (From the j of each contact in a compact copy: the records are 160 bytes.)
   incoming_first_.assign(n + 1, 0);
-  for (const Contact& c : contacts_.items) ++incoming_first_[c.j + 1];
+  for (const int j : pair_j_) ++incoming_first_[j + 1];
   for (int k = 0; k < n; ++k) incoming_first_[k + 1] += incoming_first_[k];
-  incoming_.resize(contacts_.items.size());
+  incoming_.resize(pair_j_.size());
   {
     std::vector<int>& cursor = scratch_[0].cursor;
     cursor.assign(incoming_first_.begin(), incoming_first_.end() - 1);
-    for (int c = 0; c < contacts_.size(); ++c) incoming_[cursor[contacts_.items[c].j]++] = c;
+    for (int c = 0; c < static_cast<int>(pair_j_.size()); ++c) incoming_[cursor[pair_j_[c]]++] = c;
   }
 
 #pragma omp parallel num_threads(nt)

@@ -98,6 +98,7 @@ class World {
   struct alignas(64) ThreadScratch {
     std::vector<Contact> list[2];  // this thread's contacts, by Part
     std::size_t offset[2] = {0, 0};  // where they start in the joined lists
+    std::size_t found[2] = {0, 0};   // how many (list[0] of thread 0 is swapped away)
     std::vector<int> cursor;
     std::string error;
   };
@@ -118,6 +119,7 @@ class World {
   LinkedCells cells_;
   std::vector<ThreadScratch> scratch_;
   std::vector<int> incoming_first_, incoming_;  // contacts where p is the j side
+  std::vector<int> pair_j_;  // the j of each contact of contacts_, in order
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool forces_valid_ = false;
