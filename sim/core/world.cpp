@@ -175,7 +175,15 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
   auto too_deep = [&](const Overlap& g, double smaller_area) {
     return g.overlap_area > settings_.limits.max_overlap_fraction * smaller_area;
   };
+  std::vector<Contact>& pairs = scratch.list[kPairs];
+  std::vector<Contact>& on_walls = scratch.list[kWalls];
+  // Particle i's contacts in this thread's lists: [before, size) of each.
+  auto index = [&](ContactList& list, int i, std::size_t before, std::size_t size) {
+    list.count[i] = static_cast<int>(size - before);
+    list.first[i] = size > before ? static_cast<int>(before) : 0;  // 0 where count is 0
+  };
   for (int i = begin; i < end && scratch.error.empty(); ++i) {
+    const std::size_t pairs_before = pairs.size(), walls_before = on_walls.size();
     const PolygonView vi = p.view(i);
     cells_.for_each_neighbour(i, [&](int j) {
       const Overlap g = overlap(vi, p.view(j));
@@ -199,10 +207,11 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       const Contact* old = previous_contacts_.find(i, j);
       const ContactForces f =
           contact_forces(g, motion(i), motion(j), old ? old->spring : 0.0, dt, law);
-      Contact& c = scratch.list[kPairs].emplace_back();
+      Contact& c = pairs.emplace_back();
       c.i = i;
       c.j = j;
       record(c, g, f, old);
+      scratch.pair_j.push_back(j);
     });
     for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
       const Wall& wall = walls_[w];
@@ -232,52 +241,52 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       fixed.centre = wall.centre;
       const Contact* old = previous_wall_contacts_.find(i, w);
       const ContactForces f = contact_forces(g, motion(i), fixed, old ? old->spring : 0.0, dt, law);
-      Contact& c = scratch.list[kWalls].emplace_back();
+      Contact& c = on_walls.emplace_back();
       c.i = i;
       c.j = w;
       record(c, g, f, old);
     }
+    index(contacts_, i, pairs_before, pairs.size());
+    index(wall_contacts_, i, walls_before, on_walls.size());
   }
 }
 
 // The per-thread contact lists joined into one list sorted by i, in two
-// halves. gather_begin (one thread) takes thread 0's list as the joined one
-// (a swap: the first share is never copied) and sizes it; its buffer is the
-// one of three steps ago, about as long, so resizing constructs few records.
-// gather_share (every thread, for its own particles) copies its contacts to
-// their place (thread 0 has nothing to copy) and indexes them, so each
-// thread's contacts stay in the cache of the core that found them and will
-// read them as history next step.
+// halves; evaluate_pairs has already indexed each particle's contacts within
+// its thread's list. gather_begin (one thread) places each thread's share and
+// sizes the list: on one thread by taking the thread's list (a swap, nothing
+// copied); on several, the joined list's buffer is the one of two steps ago,
+// about as long, so resizing constructs few records. gather_share (every
+// thread, for its own particles) copies its contacts to their place and
+// shifts their index by the share's offset, so each thread's contacts stay in
+// the cache of the core that found them and will read them as history next
+// step.
 void World::gather_begin(ContactList& list, Part part) {
   std::size_t total = 0;
   for (ThreadScratch& s : scratch_) {
     s.offset[part] = total;
-    s.found[part] = s.list[part].size();
-    total += s.found[part];
+    total += s.list[part].size();
   }
-  list.items.swap(scratch_[0].list[part]);
-  list.items.resize(total);
-  const int n = particles_.size();
-  list.first.resize(n);
-  list.count.resize(n);
-  if (part == kPairs) pair_j_.resize(total);
+  const bool pairs = part == kPairs;
+  if (scratch_.size() == 1) {
+    list.items.swap(scratch_[0].list[part]);
+    if (pairs) pair_j_.swap(scratch_[0].pair_j);
+  } else {
+    list.items.resize(total);
+    if (pairs) pair_j_.resize(total);
+  }
 }
 
 void World::gather_share(ContactList& list, Part part, int t, int begin, int end) {
-  const std::size_t start = scratch_[t].offset[part];
-  const std::size_t stop = start + scratch_[t].found[part];
-  if (t > 0) {
-    const std::vector<Contact>& mine = scratch_[t].list[part];
-    std::copy(mine.begin(), mine.end(), list.items.begin() + start);
+  const ThreadScratch& s = scratch_[t];
+  const std::size_t offset = s.offset[part];
+  if (scratch_.size() > 1) {
+    std::copy(s.list[part].begin(), s.list[part].end(), list.items.begin() + offset);
+    if (part == kPairs) std::copy(s.pair_j.begin(), s.pair_j.end(), pair_j_.begin() + offset);
   }
-  std::fill(list.count.begin() + begin, list.count.begin() + end, 0);
-  std::fill(list.first.begin() + begin, list.first.begin() + end, 0);  // 0 where count is 0
-  for (std::size_t c = stop; c-- > start;) {
-    list.first[list.items[c].i] = static_cast<int>(c);
-    ++list.count[list.items[c].i];
-  }
-  if (part == kPairs)
-    for (std::size_t c = start; c < stop; ++c) pair_j_[c] = list.items[c].j;
+  if (offset > 0)
+    for (int k = begin; k < end; ++k)
+      if (list.count[k] > 0) list.first[k] += static_cast<int>(offset);
 }
 
 void World::accumulate(int begin, int end) {
@@ -314,6 +323,10 @@ void World::compute_forces() {
   std::swap(previous_contacts_, contacts_);
   std::swap(previous_wall_contacts_, wall_contacts_);
   cells_.build(particles_.position, particles_.radius);
+  for (ContactList* list : {&contacts_, &wall_contacts_}) {
+    list->first.resize(n);
+    list->count.resize(n);
+  }
 
   bool failed = false;
 #pragma omp parallel num_threads(nt)
@@ -324,6 +337,7 @@ void World::compute_forces() {
     ThreadScratch& s = scratch_[t];
     s.list[kPairs].clear();
     s.list[kWalls].clear();
+    s.pair_j.clear();
     s.error.clear();
     evaluate_pairs(begin, end, s);
 #pragma omp barrier

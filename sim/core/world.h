@@ -97,8 +97,8 @@ class World {
   // vectors all through a step, and sharing a line would serialise them.
   struct alignas(64) ThreadScratch {
     std::vector<Contact> list[2];  // this thread's contacts, by Part
+    std::vector<int> pair_j;         // the j of each of list[kPairs]
     std::size_t offset[2] = {0, 0};  // where they start in the joined lists
-    std::size_t found[2] = {0, 0};   // how many (list[0] of thread 0 is swapped away)
     std::vector<int> cursor;
     std::string error;
   };

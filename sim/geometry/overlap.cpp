@@ -66,16 +66,19 @@ inline double rough_atan2(double y, double x) {
 // half-angle a about u are those from floor((alpha - a) / step) to
 // ceil((alpha + a) / step) - 1, alpha the polar angle of u. `direction` is
 // alpha from rough_atan2 (largest error 0.0038 rad on a scan of 2e7 angles);
-// a is bounded from above by tan a = s / c (beyond 45 degrees by rough_atan2
-// plus its error); the cone is widened by kSlack against the error of alpha
-// and the rounding of the world corners, so the window may hold an edge more
-// than needed, never one less. (c, s): cosine and sine of the half-angle,
-// c > 0.
+// up to 45 degrees a = asin s is bounded from above by s (1 + 0.2215 s^2),
+// without a division: asin(x) / x has a Taylor series in x^2 with positive
+// coefficients, so it is convex in x^2 and lies below its chord from x = 0
+// (value 1) to x^2 = 1/2 (value pi / (2 sqrt 2) = 1 + 0.22144 / 2). Beyond 45
+// degrees a is bounded by rough_atan2 plus its error. The cone is widened by
+// kSlack against the error of alpha and the rounding of the world corners,
+// so the window may hold an edge more than needed, never one less. (c, s):
+// cosine and sine of the half-angle, c > 0.
 EdgeWindow regular_window(const PolygonView& p, double direction, double c, double s) {
   constexpr double kSlack = 0.01;  // rad
   constexpr double kInvTwoPi = 1.0 / kTwoPi;
   const int n = p.n;
-  const double half = (s <= c ? s / c : rough_atan2(s, c) + kSlack) + kSlack;
+  const double half = (s <= c ? s * (1.0 + 0.2215 * s * s) : rough_atan2(s, c) + kSlack) + kSlack;
   // Into [0, 2 pi): truncation, then a turn added to what is negative.
   double alpha = direction - p.rotation - p.polar_angle[0];
   alpha -= kTwoPi * static_cast<double>(static_cast<long long>(alpha * kInvTwoPi));
