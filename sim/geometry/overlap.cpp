@@ -40,6 +40,9 @@ inline double padded_radius(const PolygonView& p) {
 // A contiguous run of a polygon's edges: edges first, first+1, ...,
 // first+count-1 (modulo n); the corners first .. first+count belong to it.
 // `full` means all n edges (count == n, first == 0).
+// The functions returning one are forced inline: returned through the stack,
+// its fields were stored one by one and loaded back as one word, a failed
+// store-to-load forwarding that cost a quarter of lens_window's time.
 struct EdgeWindow {
   int first = 0;
   int count = 0;
@@ -74,7 +77,7 @@ inline double rough_atan2(double y, double x) {
 // kSlack against the error of alpha and the rounding of the world corners,
 // so the window may hold an edge more than needed, never one less. (c, s):
 // cosine and sine of the half-angle, c > 0.
-EdgeWindow regular_window(const PolygonView& p, double direction, double c, double s) {
+inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonView& p, double direction, double c, double s) {
   constexpr double kSlack = 0.01;  // rad
   constexpr double kInvTwoPi = 1.0 / kTwoPi;
   const int n = p.n;
@@ -112,7 +115,7 @@ EdgeWindow regular_window(const PolygonView& p, double direction, double c, doub
 // look, so the window is exact even if the table were stale.
 // `direction`: the polar angle of u from rough_atan2 (used for regular
 // polygons only).
-EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double direction, double dist, double rp,
+inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double direction, double dist, double rp,
                        double ro) {
   const int n = p.n;
   if (dist <= ro) return {0, n, true};  // p's centre is in the lens: all edges
