@@ -8,10 +8,17 @@
 // cached as a checkpoint in $TMPDIR; larger piles are side-by-side copies of
 // it in one wide box, so every size has the same contacts per particle.
 // BM_BroadPhase times the linked cells alone on the same piles.
+//
+// BM_Checkpoint steps the state saved in a run's checkpoint instead (a
+// settled crater, say), on 1 and 2 threads, when the file is named:
+//
+//   POLYGRAN_BENCH_CHECKPOINT=runs/x/checkpoint.pgc bench_step --benchmark_filter=BM_Checkpoint
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 #include "contacts/linked_cells.h"
 #include "core/world.h"
@@ -112,6 +119,22 @@ void BM_BroadPhase(benchmark::State& state) {
       static_cast<double>(pairs) / (static_cast<double>(state.iterations()) * p.size());
 }
 
+// The state of a run's checkpoint, stepped with the run's own settings.
+void BM_Checkpoint(benchmark::State& state, const std::string& path) {
+  WorldSettings s;
+  s.threads = static_cast<int>(state.range(0));
+  World w(s);
+  load_checkpoint(path, w);  // keeps the thread count, takes every other setting
+  for (int k = 0; k < 20; ++k) w.step();
+  for (auto _ : state) w.step();
+  const int n = w.particles().size();
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["particles"] = n;
+  state.counters["contacts_per_particle"] =
+      2.0 * (w.contacts().size()) / n + static_cast<double>(w.wall_contacts().size()) / n;
+  state.counters["threads"] = s.threads;
+}
+
 BENCHMARK(BM_BroadPhase)->ArgName("tiles")->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Step)
@@ -122,4 +145,24 @@ BENCHMARK(BM_Step)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (const char* path = std::getenv("POLYGRAN_BENCH_CHECKPOINT")) {
+    try {
+      read_checkpoint(path);  // a bad file is reported once, before any timing
+    } catch (const CheckpointError& e) {
+      std::cerr << "POLYGRAN_BENCH_CHECKPOINT: " << e.what() << "\n";
+      return 1;
+    }
+    benchmark::RegisterBenchmark("BM_Checkpoint", BM_Checkpoint, std::string(path))
+        ->ArgName("threads")
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
