@@ -316,6 +316,32 @@ void World::accumulate(int begin, int end) {
   }
 }
 
+// The particles' shares of the pair evaluation: contiguous ranges of equal
+// work rather than equal length, the work of particle i taken as 1 plus its
+// contacts (as i, with particles and walls) of the last step. A pile that is
+// filled or drains has its contacts at the bottom, i.e. in the low indices
+// of its filling order: equal lengths left one thread waiting for the other
+// (11% of a run's time at the barrier while the layers landed). Any split
+// gives the same contacts in the same order.
+void World::balance_shares(int nt) {
+  const int n = particles_.size();
+  pair_share_.assign(nt + 1, n);
+  pair_share_[0] = 0;
+  const ContactList& a = previous_contacts_;
+  const ContactList& b = previous_wall_contacts_;
+  if (nt == 1 || static_cast<int>(a.count.size()) != n || static_cast<int>(b.count.size()) != n) {
+    for (int t = 1; t < nt; ++t) share(n, t, nt, pair_share_[t], pair_share_[t + 1]);
+    return;
+  }
+  const std::int64_t total = n + static_cast<std::int64_t>(a.items.size() + b.items.size());
+  std::int64_t done = 0;
+  int t = 1;
+  for (int k = 0; k < n && t < nt; ++k) {
+    done += 1 + a.count[k] + b.count[k];
+    while (t < nt && done * nt >= total * t) pair_share_[t++] = k + 1;
+  }
+}
+
 void World::compute_forces() {
   const int n = particles_.size();
   const int nt = thread_count();
@@ -328,12 +354,13 @@ void World::compute_forces() {
     list->count.resize(n);
   }
 
+  balance_shares(nt);
+
   bool failed = false;
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    int begin, end;
-    share(n, t, nt, begin, end);
+    const int begin = pair_share_[t], end = pair_share_[t + 1];
     ThreadScratch& s = scratch_[t];
     s.list[kPairs].clear();
     s.list[kWalls].clear();

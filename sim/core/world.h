@@ -104,6 +104,7 @@ class World {
   };
 
   int thread_count() const;
+  void balance_shares(int nt);
   void evaluate_pairs(int begin, int end, ThreadScratch& scratch);
   void gather_begin(ContactList& list, Part part);
   void gather_share(ContactList& list, Part part, int t, int begin, int end);
@@ -120,6 +121,7 @@ class World {
   std::vector<ThreadScratch> scratch_;
   std::vector<int> incoming_first_, incoming_;  // contacts where p is the j side
   std::vector<int> pair_j_;  // the j of each contact of contacts_, in order
+  std::vector<int> pair_share_;  // thread t evaluates particles [pair_share_[t], pair_share_[t + 1])
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool forces_valid_ = false;
