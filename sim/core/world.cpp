@@ -342,6 +342,20 @@ void World::balance_shares(int nt) {
   }
 }
 
+// Contacts where each particle is the j side, in contact order (counting
+// sort), from the j of each contact in a compact copy (the records are 160
+// bytes).
+void World::index_incoming() {
+  const int n = particles_.size();
+  incoming_first_.assign(n + 1, 0);
+  for (const int j : pair_j_) ++incoming_first_[j + 1];
+  for (int k = 0; k < n; ++k) incoming_first_[k + 1] += incoming_first_[k];
+  incoming_.resize(pair_j_.size());
+  std::vector<int>& cursor = scratch_[0].cursor;
+  cursor.assign(incoming_first_.begin(), incoming_first_.end() - 1);
+  for (int c = 0; c < static_cast<int>(pair_j_.size()); ++c) incoming_[cursor[pair_j_[c]]++] = c;
+}
+
 void World::compute_forces() {
   const int n = particles_.size();
   const int nt = thread_count();
@@ -376,32 +390,20 @@ void World::compute_forces() {
         gather_begin(wall_contacts_, kWalls);
       }
     }
+    // (`failed` is the same for every thread: all or none meet the barriers.)
     if (!failed) {
       gather_share(contacts_, kPairs, t, begin, end);
       gather_share(wall_contacts_, kWalls, t, begin, end);
+#pragma omp barrier
+#pragma omp single
+      index_incoming();
+      int first, last;
+      share(n, t, nt, first, last);
+      accumulate(first, last);
     }
   }
   for (const ThreadScratch& s : scratch_)
     if (!s.error.empty()) throw SimulationError(s.error);
-
-  // Contacts where each particle is the j side, in contact order (counting sort).
-  // (From the j of each contact in a compact copy: the records are 160 bytes.)
-  incoming_first_.assign(n + 1, 0);
-  for (const int j : pair_j_) ++incoming_first_[j + 1];
-  for (int k = 0; k < n; ++k) incoming_first_[k + 1] += incoming_first_[k];
-  incoming_.resize(pair_j_.size());
-  {
-    std::vector<int>& cursor = scratch_[0].cursor;
-    cursor.assign(incoming_first_.begin(), incoming_first_.end() - 1);
-    for (int c = 0; c < static_cast<int>(pair_j_.size()); ++c) incoming_[cursor[pair_j_[c]]++] = c;
-  }
-
-#pragma omp parallel num_threads(nt)
-  {
-    int begin, end;
-    share(n, omp_get_thread_num(), nt, begin, end);
-    accumulate(begin, end);
-  }
   forces_valid_ = true;
 }
 

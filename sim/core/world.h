@@ -108,6 +108,7 @@ class World {
   void evaluate_pairs(int begin, int end, ThreadScratch& scratch);
   void gather_begin(ContactList& list, Part part);
   void gather_share(ContactList& list, Part part, int t, int begin, int end);
+  void index_incoming();
   void accumulate(int begin, int end);
   void check_motion(int begin, int end, std::string& error) const;
 
