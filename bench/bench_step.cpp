@@ -86,18 +86,23 @@ World pile(int copies, int threads, double k_coh) {
   return w;
 }
 
-void BM_Step(benchmark::State& state) {
-  const int copies = static_cast<int>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
-  const double k_coh = static_cast<double>(state.range(2));
-  World w = pile(copies, threads, k_coh);
-  for (auto _ : state) w.step();
+// Particle-steps per second and the counters both step benchmarks report.
+void report_steps(benchmark::State& state, const World& w, int threads) {
   const int n = w.particles().size();
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["particles"] = n;
   state.counters["contacts_per_particle"] =
       2.0 * (w.contacts().size()) / n + static_cast<double>(w.wall_contacts().size()) / n;
   state.counters["threads"] = threads;
+}
+
+void BM_Step(benchmark::State& state) {
+  const int copies = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const double k_coh = static_cast<double>(state.range(2));
+  World w = pile(copies, threads, k_coh);
+  for (auto _ : state) w.step();
+  report_steps(state, w, threads);
   state.counters["k_coh"] = k_coh;
 }
 
@@ -127,12 +132,7 @@ void BM_Checkpoint(benchmark::State& state, const std::string& path) {
   load_checkpoint(path, w);  // keeps the thread count, takes every other setting
   for (int k = 0; k < 20; ++k) w.step();
   for (auto _ : state) w.step();
-  const int n = w.particles().size();
-  state.SetItemsProcessed(state.iterations() * n);
-  state.counters["particles"] = n;
-  state.counters["contacts_per_particle"] =
-      2.0 * (w.contacts().size()) / n + static_cast<double>(w.wall_contacts().size()) / n;
-  state.counters["threads"] = s.threads;
+  report_steps(state, w, s.threads);
 }
 
 BENCHMARK(BM_BroadPhase)->ArgName("tiles")->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);

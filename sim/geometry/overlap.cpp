@@ -77,7 +77,9 @@ inline double rough_atan2(double y, double x) {
 // kSlack against the error of alpha and the rounding of the world corners,
 // so the window may hold an edge more than needed, never one less. (c, s):
 // cosine and sine of the half-angle, c > 0.
-inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonView& p, double direction, double c, double s) {
+inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonView& p,
+                                                                double direction, double c,
+                                                                double s) {
   constexpr double kSlack = 0.01;  // rad
   constexpr double kInvTwoPi = 1.0 / kTwoPi;
   const int n = p.n;
@@ -115,8 +117,9 @@ inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonVie
 // look, so the window is exact even if the table were stale.
 // `direction`: the polar angle of u from rough_atan2 (used for regular
 // polygons only).
-inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& p, const Vec2& u, double direction, double dist, double rp,
-                       double ro) {
+inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& p, const Vec2& u,
+                                                             double direction, double dist,
+                                                             double rp, double ro) {
   const int n = p.n;
   if (dist <= ro) return {0, n, true};  // p's centre is in the lens: all edges
   double c, s;
