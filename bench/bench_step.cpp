@@ -14,6 +14,7 @@
 //
 //   POLYGRAN_BENCH_CHECKPOINT=runs/x/checkpoint.pgc bench_step --benchmark_filter=BM_Checkpoint
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -107,19 +108,28 @@ void BM_Step(benchmark::State& state) {
 }
 
 // The broad phase alone: the linked cells rebuilt and every pair with
-// overlapping bounding circles enumerated, as one step does.
+// overlapping bounding circles enumerated, as one step does, on 1 or 2
+// threads (the cells sorted by both, the queries split in halves).
 void BM_BroadPhase(benchmark::State& state) {
   const World w = pile(static_cast<int>(state.range(0)), 1, 0.0);
+  const int threads = static_cast<int>(state.range(1));
   const Particles& p = w.particles();
   LinkedCells cells;
   std::int64_t pairs = 0;
   for (auto _ : state) {
-    cells.build(p.position, p.radius);
-    for (int i = 0; i < p.size(); ++i) cells.for_each_neighbour(i, [&](int) { ++pairs; });
+    cells.prepare(p.position, p.radius);
+#pragma omp parallel num_threads(threads) reduction(+ : pairs)
+    {
+      cells.fill(p.position, p.radius);
+      int begin, end;
+      thread_share(p.size(), omp_get_thread_num(), omp_get_num_threads(), begin, end);
+      for (int i = begin; i < end; ++i) cells.for_each_neighbour(i, [&](int) { ++pairs; });
+    }
   }
   benchmark::DoNotOptimize(pairs);
   state.SetItemsProcessed(state.iterations() * p.size());
   state.counters["particles"] = p.size();
+  state.counters["threads"] = threads;
   state.counters["candidate_pairs_per_particle"] =
       static_cast<double>(pairs) / (static_cast<double>(state.iterations()) * p.size());
 }
@@ -135,7 +145,10 @@ void BM_Checkpoint(benchmark::State& state, const std::string& path) {
   report_steps(state, w, s.threads);
 }
 
-BENCHMARK(BM_BroadPhase)->ArgName("tiles")->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BroadPhase)
+    ->ArgNames({"tiles", "threads"})
+    ->ArgsProduct({{1, 4, 16, 64}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Step)
     ->ArgNames({"tiles", "threads", "k_coh"})

@@ -1,5 +1,7 @@
 #include "contacts/linked_cells.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -8,6 +10,11 @@
 namespace polygran {
 
 void LinkedCells::build(const std::vector<Vec2>& position, const std::vector<double>& radius) {
+  prepare(position, radius);
+  fill(position, radius);
+}
+
+void LinkedCells::prepare(const std::vector<Vec2>& position, const std::vector<double>& radius) {
   const int n = static_cast<int>(position.size());
   double max_radius = 0.0;
   for (double r : radius) max_radius = std::max(max_radius, r);
@@ -32,29 +39,65 @@ void LinkedCells::build(const std::vector<Vec2>& position, const std::vector<dou
        << " m; expected a compact system (did particles escape the walls?)";
     throw std::runtime_error(os.str());
   }
+}
+
+// Thread t counts its particles per cell; then, for its share of the cells,
+// turns the counts of every thread into cursors: in cell c, thread 0's
+// particles come first, then thread 1's, ..., and the shares are ascending
+// index ranges, so each cell's particles end up sorted by index, exactly as
+// one thread filling them in index order would place them.
+void LinkedCells::fill(const std::vector<Vec2>& position, const std::vector<double>& radius) {
+  const int n = static_cast<int>(position.size());
   const int nc = nx_ * ny_;
-  cell_start_.assign(nc + 1, 0);
-  cell_of_.resize(n);
-  for (int p = 0; p < n; ++p) {
+  const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+  {
+    cursor_.resize(nt);
+    block_total_.resize(nt);
+    cell_start_.resize(nc + 1);
+    cell_of_.resize(n);
+    cell_items_.resize(n);
+    slot_.resize(n);
+    cell_position_.resize(n);
+    cell_radius_.resize(n);
+  }
+  int begin, end;
+  thread_share(n, t, nt, begin, end);
+  std::vector<int>& mine = cursor_[t];
+  mine.assign(nc, 0);
+  for (int p = begin; p < end; ++p) {
     const int c = cell_y(position[p]) * nx_ + cell_x(position[p]);
     cell_of_[p] = c;
-    ++cell_start_[c + 1];
+    ++mine[c];
   }
-  for (int c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(n);
-  // Filling in index order keeps each cell's particles sorted by index.
-  std::vector<int>& cursor = scratch_;
-  cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
-  slot_.resize(n);
-  cell_position_.resize(n);
-  cell_radius_.resize(n);
-  for (int p = 0; p < n; ++p) {
-    const int k = cursor[cell_of_[p]]++;
+#pragma omp barrier
+  int c_begin, c_end;
+  thread_share(nc, t, nt, c_begin, c_end);
+  std::int64_t total = 0;
+  for (int c = c_begin; c < c_end; ++c)
+    for (int u = 0; u < nt; ++u) total += cursor_[u][c];
+  block_total_[t] = total;
+#pragma omp barrier
+  std::int64_t offset = 0;
+  for (int u = 0; u < t; ++u) offset += block_total_[u];
+  for (int c = c_begin; c < c_end; ++c) {
+    cell_start_[c] = static_cast<int>(offset);
+    for (int u = 0; u < nt; ++u) {
+      const int count = cursor_[u][c];
+      cursor_[u][c] = static_cast<int>(offset);
+      offset += count;
+    }
+  }
+  if (t == nt - 1) cell_start_[nc] = n;
+#pragma omp barrier
+  for (int p = begin; p < end; ++p) {
+    const int k = mine[cell_of_[p]]++;
     cell_items_[k] = p;
     slot_[p] = k;
     cell_position_[k] = position[p];
     cell_radius_[k] = radius[p];
   }
+#pragma omp barrier
 }
 
 }  // namespace polygran

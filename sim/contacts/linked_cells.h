@@ -6,18 +6,40 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "geometry/vec2.h"
 
 namespace polygran {
 
+// The contiguous share [begin, end) of [0, n) for thread t of nt: the one
+// partition rule of every parallel stage, so that concatenating the shares in
+// thread order gives index order.
+inline void thread_share(int n, int t, int nt, int& begin, int& end) {
+  begin = static_cast<int>(static_cast<std::int64_t>(n) * t / nt);
+  end = static_cast<int>(static_cast<std::int64_t>(n) * (t + 1) / nt);
+}
+
 class LinkedCells {
  public:
   // Sorts the particles into cells covering their bounding box, of side the
   // largest bounding diameter, and keeps a copy of the positions and radii in
-  // cell order, so that a query reads its neighbours from contiguous memory.
+  // cell order, so that a query reads its neighbours from contiguous memory:
+  // prepare() then fill().
   void build(const std::vector<Vec2>& position, const std::vector<double>& radius);
+
+  // Sizes the grid to the particles' bounding box (one thread). Throws if the
+  // grid would be far larger than the particle count (particles flown apart).
+  void prepare(const std::vector<Vec2>& position, const std::vector<double>& radius);
+
+  // The counting sort into the grid of the last prepare(), with the same
+  // positions and radii. Called by one thread, or by every thread of an
+  // OpenMP parallel region, which then share the work (each counts and places
+  // its own share of the particles, and sums its share of the cells); the
+  // cells are the same either way. Returns once they are complete (a barrier
+  // of the region).
+  void fill(const std::vector<Vec2>& position, const std::vector<double>& radius);
 
   // Calls f(j) for every particle j > i whose bounding circle overlaps i's,
   // in a fixed order (cells row by row, then particle index), as of the last
@@ -56,7 +78,10 @@ class LinkedCells {
   std::vector<double> cell_radius_;    // radius of cell_items_[k]
   std::vector<int> cell_of_;     // cell of each particle
   std::vector<int> slot_;        // where each particle sits in cell_items_
-  std::vector<int> scratch_;     // fill cursors, kept to avoid reallocation
+  // Per thread of fill(): its particles' count in each cell, then its cursor
+  // there; and the particles in its share of the cells.
+  std::vector<std::vector<int>> cursor_;
+  std::vector<std::int64_t> block_total_;
 };
 
 }  // namespace polygran

@@ -119,13 +119,6 @@ int World::thread_count() const {
 
 namespace {
 
-// Contiguous share of [0, n) for thread t of nt: the same partition rule for
-// every stage, and concatenating the shares in thread order gives index order.
-inline void share(int n, int t, int nt, int& begin, int& end) {
-  begin = static_cast<int>(static_cast<std::int64_t>(n) * t / nt);
-  end = static_cast<int>(static_cast<std::int64_t>(n) * (t + 1) / nt);
-}
-
 std::string describe_particle(const Particles& p, int k) {
   std::ostringstream os;
   os << "particle " << k << " at (" << p.position[k].x() << ", " << p.position[k].y()
@@ -330,7 +323,7 @@ void World::balance_shares(int nt) {
   const ContactList& a = previous_contacts_;
   const ContactList& b = previous_wall_contacts_;
   if (nt == 1 || static_cast<int>(a.count.size()) != n || static_cast<int>(b.count.size()) != n) {
-    for (int t = 1; t < nt; ++t) share(n, t, nt, pair_share_[t], pair_share_[t + 1]);
+    for (int t = 1; t < nt; ++t) thread_share(n, t, nt, pair_share_[t], pair_share_[t + 1]);
     return;
   }
   const std::int64_t total = n + static_cast<std::int64_t>(a.items.size() + b.items.size());
@@ -362,7 +355,7 @@ void World::compute_forces() {
   if (static_cast<int>(scratch_.size()) != nt) scratch_.resize(nt);
   std::swap(previous_contacts_, contacts_);
   std::swap(previous_wall_contacts_, wall_contacts_);
-  cells_.build(particles_.position, particles_.radius);
+  cells_.prepare(particles_.position, particles_.radius);
   for (ContactList* list : {&contacts_, &wall_contacts_}) {
     list->first.resize(n);
     list->count.resize(n);
@@ -375,6 +368,7 @@ void World::compute_forces() {
   {
     const int t = omp_get_thread_num();
     const int begin = pair_share_[t], end = pair_share_[t + 1];
+    cells_.fill(particles_.position, particles_.radius);
     ThreadScratch& s = scratch_[t];
     s.list[kPairs].clear();
     s.list[kWalls].clear();
@@ -398,7 +392,7 @@ void World::compute_forces() {
 #pragma omp single
       index_incoming();
       int first, last;
-      share(n, t, nt, first, last);
+      thread_share(n, t, nt, first, last);
       accumulate(first, last);
     }
   }
@@ -434,7 +428,7 @@ void World::step() {
 #pragma omp parallel num_threads(nt)
   {
     int begin, end;
-    share(n, omp_get_thread_num(), nt, begin, end);
+    thread_share(n, omp_get_thread_num(), nt, begin, end);
     kick(particles_, begin, end, 0.5 * dt);
     drift(particles_, begin, end, dt);
     place_corners(particles_, begin, end);
@@ -444,7 +438,7 @@ void World::step() {
   {
     const int t = omp_get_thread_num();
     int begin, end;
-    share(n, t, nt, begin, end);
+    thread_share(n, t, nt, begin, end);
     kick(particles_, begin, end, 0.5 * dt);
     check_motion(begin, end, scratch_[t].error);
   }

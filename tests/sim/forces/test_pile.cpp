@@ -1,6 +1,6 @@
 // Many-particle laws: a pile at rest stays at rest, the result does not
 // depend on the number of threads, blow-ups are reported, and the broad
-// phase misses no pair.
+// phase misses no pair and sorts the same cells on any number of threads.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -115,6 +115,52 @@ TEST(LinkedCells, FindEveryPairOfOverlappingBoundingCircles) {
   EXPECT_EQ(found, expected);
   EXPECT_GT(expected, 100);
 }
+
+// Filled by several threads of a parallel region, the cells are those one
+// thread builds: every particle's neighbours, in the same order.
+class LinkedCellsThreads : public ::testing::TestWithParam<int> {};
+
+TEST_P(LinkedCellsThreads, FillingInParallelGivesTheCellsOfOneThread) {
+  const int threads = GetParam();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 3001;  // not a multiple of any thread count
+  std::vector<Vec2> x(n);
+  std::vector<double> r(n);
+  for (int k = 0; k < n; ++k) {
+    x[k] = Vec2(0.06 * u(rng), 0.02 * u(rng));
+    r[k] = 0.5e-3 * (0.75 + 0.5 * u(rng));
+  }
+  auto neighbours = [&](const LinkedCells& cells) {
+    std::vector<std::vector<int>> out(n);
+    for (int i = 0; i < n; ++i) cells.for_each_neighbour(i, [&](int j) { out[i].push_back(j); });
+    return out;
+  };
+  LinkedCells serial;
+  serial.build(x, r);
+  LinkedCells shared;
+  shared.prepare(x, r);
+  int team = 0;
+#pragma omp parallel num_threads(threads)
+  {
+    shared.fill(x, r);
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  ASSERT_EQ(team, threads) << "the parallel region did not get the threads asked for";
+  const auto expected = neighbours(serial), found = neighbours(shared);
+  long pairs = 0;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(found[i], expected[i]) << "particle " << i << ", " << threads << " threads";
+    pairs += static_cast<long>(expected[i].size());
+  }
+  EXPECT_GT(pairs, 500);
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, LinkedCellsThreads, ::testing::Values(1, 2, 3, 4),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::to_string(p.param) + "_threads";
+                         });
 
 }  // namespace
 }  // namespace polygran
