@@ -178,6 +178,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
   for (int i = begin; i < end && scratch.error.empty(); ++i) {
     const std::size_t pairs_before = pairs.size(), walls_before = on_walls.size();
     const PolygonView vi = p.view(i);
+    const BodyMotion mi = motion(i);
     cells_.for_each_neighbour(i, [&](int j) {
       const Overlap g = overlap(vi, p.view(j));
       if (g.status == OverlapStatus::separate) return;
@@ -199,7 +200,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
                         time_step_hint(settings_, std::min(p.mass[i], p.mass[j]));
       const Contact* old = previous_contacts_.find(i, j);
       const ContactForces f =
-          contact_forces(g, motion(i), motion(j), old ? old->spring : 0.0, dt, law);
+          contact_forces(g, mi, motion(j), old ? old->spring : 0.0, dt, law);
       Contact& c = pairs.emplace_back();
       c.i = i;
       c.j = j;
@@ -233,7 +234,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       BodyMotion fixed;
       fixed.centre = wall.centre;
       const Contact* old = previous_wall_contacts_.find(i, w);
-      const ContactForces f = contact_forces(g, motion(i), fixed, old ? old->spring : 0.0, dt, law);
+      const ContactForces f = contact_forces(g, mi, fixed, old ? old->spring : 0.0, dt, law);
       Contact& c = on_walls.emplace_back();
       c.i = i;
       c.j = w;

@@ -97,47 +97,22 @@ inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonVie
   return {first < 0 ? first + n : first, last - first, false};
 }
 
-// The edges of p that can meet the lens D_p ∩ D_o of p's (padded) bounding
-// disk and the other polygon's, whose centre lies at distance `dist` in the
-// direction of the unit vector `u` from p's centre. The overlap lies in the
-// lens, the lens in the cone it subtends at p's centre; the corners of a
-// convex polygon are ordered by polar angle about an interior point, so the
-// edges spanning that cone form one window: the polar-angle table locates its
-// first corner in O(log n), a scan its last.
-//
-// The cone's half-angle a: if the tangent point of the other circle seen from
-// p's centre lies inside D_p, the lens reaches it (sin a = ro / dist); else the
-// lens is widest, as seen from p's centre, at the intersection points of the
-// two circles (law of cosines). For a shallow contact this is a sliver of
-// ~sqrt(depth / r) radians instead of the ~60 degrees of the whole other disk.
-//
-// No exact trigonometry: the cone's edges are the rotations of u by -a and +a,
-// built from cos a and sin a, and every decision is a cross product of the
-// world corners; the table (searched with a rough angle) only says where to
-// look, so the window is exact even if the table were stale.
+// The edges of p that meet the cone of half-angle a about the unit vector u
+// at p's centre, given cw = cos a and sw = sin a (already widened against
+// rounding), cw > 1e-6. The corners of a convex polygon are ordered by polar
+// angle about an interior point, so the edges spanning the cone form one
+// window: for a regular polygon it follows in closed form (regular_window);
+// otherwise the polar-angle table locates its first corner in O(log n), a
+// scan its last. No exact trigonometry: the cone's edges are the rotations of
+// u by -a and +a, built from cos a and sin a, and every decision is a cross
+// product of the world corners; the table (searched with a rough angle) only
+// says where to look, so the window is exact even if the table were stale.
 // `direction`: the polar angle of u from rough_atan2 (used for regular
 // polygons only).
-inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& p, const Vec2& u,
-                                                             double direction, double dist,
-                                                             double rp, double ro) {
+inline __attribute__((always_inline)) EdgeWindow cone_window(const PolygonView& p, const Vec2& u,
+                                                             double direction, double cw,
+                                                             double sw) {
   const int n = p.n;
-  if (dist <= ro) return {0, n, true};  // p's centre is in the lens: all edges
-  double c, s;
-  if (dist * dist - ro * ro <= rp * rp) {
-    s = ro / dist;
-    c = std::sqrt((1.0 - s) * (1.0 + s));
-  } else {
-    // 1 -+ cos a as products of differences, free of cancellation.
-    const double inv_two = 0.5 / (dist * rp);
-    const double one_minus = (ro - dist + rp) * (ro + dist - rp) * inv_two;
-    const double one_plus = (dist + rp - ro) * (dist + rp + ro) * inv_two;
-    c = 1.0 - one_minus;
-    s = std::sqrt(std::max(0.0, one_minus * one_plus));
-  }
-  // Widen by 1e-9 rad against rounding (first-order rotation of (c, s)).
-  constexpr double kPad = 1e-9;
-  const double cw = c - kPad * s, sw = s + kPad * c;
-  if (!(cw > 1e-6)) return {0, n, true};  // a cone of half the plane or more
   // (The closed form reduces the rotation by truncation to an integer.)
   if (p.angle_step > 0.0 && std::abs(p.rotation) < 1e15) return regular_window(p, direction, cw, sw);
   const Vec2 lo(cw * u.x() + sw * u.y(), cw * u.y() - sw * u.x());  // u turned by -a
@@ -181,6 +156,90 @@ inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& 
   }
   if (last - first >= n) return {0, n, true};
   return {first, last - first, false};
+}
+
+// Widens the cone (c, s) = (cos a, sin a) by 1e-9 rad against rounding (a
+// first-order rotation) and returns its window, or the whole polygon for a
+// cone of half the plane or more.
+inline __attribute__((always_inline)) EdgeWindow widened_cone_window(const PolygonView& p,
+                                                                     const Vec2& u,
+                                                                     double direction, double c,
+                                                                     double s) {
+  constexpr double kPad = 1e-9;
+  const double cw = c - kPad * s, sw = s + kPad * c;
+  if (!(cw > 1e-6)) return {0, p.n, true};
+  return cone_window(p, u, direction, cw, sw);
+}
+
+// The edges of p that can meet the lens D_p ∩ D_o of p's (padded) bounding
+// disk and the other polygon's, whose centre lies at distance `dist` in the
+// direction of the unit vector `u` from p's centre. The overlap lies in the
+// lens, the lens in the cone it subtends at p's centre.
+//
+// The cone's half-angle a: if the tangent point of the other circle seen from
+// p's centre lies inside D_p, the lens reaches it (sin a = ro / dist); else the
+// lens is widest, as seen from p's centre, at the intersection points of the
+// two circles (law of cosines). For a shallow contact this is a sliver of
+// ~sqrt(depth / r) radians instead of the ~60 degrees of the whole other disk.
+// When p's centre lies in the other disk (a particle on a long wall) the lens
+// holds it and the window is the whole polygon: facing_window then narrows it.
+inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& p, const Vec2& u,
+                                                             double direction, double dist,
+                                                             double rp, double ro) {
+  if (dist <= ro) return {0, p.n, true};  // p's centre is in the lens: all edges
+  double c, s;
+  if (dist * dist - ro * ro <= rp * rp) {
+    s = ro / dist;
+    c = std::sqrt((1.0 - s) * (1.0 + s));
+  } else {
+    // 1 -+ cos a as products of differences, free of cancellation.
+    const double inv_two = 0.5 / (dist * rp);
+    const double one_minus = (ro - dist + rp) * (ro + dist - rp) * inv_two;
+    const double one_plus = (dist + rp - ro) * (dist + rp + ro) * inv_two;
+    c = 1.0 - one_minus;
+    s = std::sqrt(std::max(0.0, one_minus * one_plus));
+  }
+  return widened_cone_window(p, u, direction, c, s);
+}
+
+// The edges of p that can meet the other polygon o, from o's outline rather
+// than its bounding circle: for the whole-polygon windows of lens_window,
+// where o is much larger than p (a wall, a floor). If p's centre x lies
+// outside o, let q be the point of o nearest to x: o lies in the half-plane
+// beyond the line through q perpendicular to q - x (o is convex), so the
+// overlap lies in the segment of p's disk beyond that line, at distance at
+// least |q - x| from x along u = (q - x) / |q - x|: in the cone of half-angle
+// a, cos a = |q - x| / rp, about u. The distance is shortened by a margin
+// far above the rounding of q (so the cone is never too narrow). A particle
+// resting on a floor then tests two or three of its edges, not all of them.
+EdgeWindow facing_window(const PolygonView& p, const PolygonView& o, double rp) {
+  const EdgeWindow all{0, p.n, true};
+  const Vec2& x = p.centre;
+  bool outside = false;
+  double best = INFINITY;
+  Vec2 q = Vec2::Zero();
+  for (int k = 0; k < o.n; ++k) {
+    const Vec2& a = o.corners[k];
+    const Vec2 ab = o.corners[k + 1 == o.n ? 0 : k + 1] - a;
+    const Vec2 ax = x - a;
+    if (cross(ab, ax) < 0.0) outside = true;  // x beyond edge k's line
+    const double t = std::clamp(ax.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vec2 y = a + t * ab;
+    const double d2 = (y - x).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      q = y;
+    }
+  }
+  if (!outside) return all;
+  const double margin = 1e-9 * rp + 64.0 * kEps * (std::abs(x.x()) + std::abs(x.y()) + o.radius);
+  const double dq = std::sqrt(best);
+  const double reach = dq - margin;
+  if (!(reach > 0.0)) return all;
+  const Vec2 u = (q - x) / dq;
+  const double c = std::min(1.0, reach / rp);
+  const double s = std::sqrt((1.0 - c) * (1.0 + c));
+  return widened_cone_window(p, u, rough_atan2(u.y(), u.x()), c, s);
 }
 
 // The window's corners relative to `origin` (local coordinates keep the
@@ -386,7 +445,8 @@ Overlap general_overlap(const PolygonView& pi, const PolygonView& pj, const Loca
 }  // namespace
 
 // The steps: (1) bounding circles apart -> separate; (2) the edge windows
-// facing the lens of the two circles; (3) the window corners in a local frame
+// facing the lens of the two circles (or, for a polygon whose centre is in
+// the other's circle, facing the other's nearest point); (3) the window corners in a local frame
 // at the lens (rounding at the contact's scale, not the world position's);
 // (4) crossings of window edges; then for the usual two crossings in general
 // position the overlap polygon directly, otherwise: (5) corners inside the
@@ -408,6 +468,8 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   const double direction = rough_atan2(u.y(), u.x());  // of u; -u points the other way
   L.wi = lens_window(pi, u, direction, dist, ri, rj);
   L.wj = lens_window(pj, -u, direction + M_PI, dist, rj, ri);
+  if (L.wi.full) L.wi = facing_window(pi, pj, ri);
+  if (L.wj.full) L.wj = facing_window(pj, pi, rj);
   const int ki = L.ki = L.wi.count, kj = L.kj = L.wj.count;
   L.ri = ri;
   L.rj = rj;

@@ -64,8 +64,13 @@ struct PolygonView {
   double angle_step = 0.0;        // 2 pi / n for a uniform table, else 0 (rad)
 };
 
+// Touching: an overlap whose area is at most 1e-15 (r_i + r_j)^2 (r the
+// bounding radii) is rounding noise of the area sum, not an overlap, and is
+// reported as separate: for two particles of 1 mm, 4e-21 m^2; for a particle
+// against a floor 16 cm long, 6e-18 m^2: a corner of a 15-gon pressed in by
+// about a nanometre, a force below 1e-7 N at Y = 1e7 N/m.
 enum class OverlapStatus {
-  separate,     // no overlap of positive area
+  separate,     // no overlap of positive area (or only touching, see above)
   overlapping,  // the fields below describe the contact
   contained,    // one polygon lies entirely inside the other (no crossing)
 };
@@ -84,8 +89,10 @@ struct Overlap {
 // The overlap of polygons i and j. Cost: O(1) for a regular polygon
 // (O(log n) otherwise) to find the edges facing the lens where the two
 // bounding circles overlap, then O(k_i k_j) for the k edges in those windows
-// (one to three for a shallow contact, whatever the number of corners). No
-// allocation, no trigonometric function call.
+// (one to three for a shallow contact, whatever the number of corners). A
+// polygon whose centre lies inside the other's bounding circle (a particle on
+// a long wall) faces the other's nearest point instead, found in O(m) for the
+// other's m corners. No allocation, no trigonometric function call.
 Overlap overlap(const PolygonView& i, const PolygonView& j);
 
 // 2 pi / n if the polar angles (as polar_angles returns them) advance in equal

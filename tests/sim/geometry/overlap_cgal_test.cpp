@@ -1,6 +1,8 @@
 // OverlapMatchesCgal: the contact geometry of overlap() agrees with CGAL's
 // exact intersection of the same double corners, for random pairs of regular
-// n-gons and random convex polygons at shallow, deep and near-miss placements.
+// n-gons and random convex polygons at shallow, deep and near-miss placements,
+// and for particles against wall-like rectangles (along their faces and at
+// their corners).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/convex_hull_2.h>
 #include <gtest/gtest.h>
@@ -9,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -25,7 +28,22 @@ namespace {
 // lengths relative to themselves, points relative to the smaller circumradius.
 constexpr double kRel = 1e-9;
 
-enum class Kind { n15, n63, mixed, few, hull, sliver };
+// Against a wall, the side of a particle's corner is computed from a corner
+// of the wall's edge, up to half the wall's length L away: the cross product
+// of two vectors of length ~L cancels down to ~L depth, so its rounding, and
+// the relative error of the crossings and the area, grow as eps L / depth
+// (measured: 1.3e-8 at a depth of 1e-6 r on a wall of 40 r, the same before
+// and after the facing windows of overlap.cpp). Only exact predicates would
+// do better; for walls the tolerance is that bound, 4 eps L / depth, where it
+// exceeds kRel (from a depth of 4e-5 r on a wall of 40 r it is kRel again).
+double wall_tolerance(const Shape& wall, double depth) {
+  double longest = 0.0;
+  for (std::size_t k = 0; k < wall.world.size(); ++k)
+    longest = std::max(longest, (wall.world[(k + 1) % wall.world.size()] - wall.world[k]).norm());
+  return std::max(kRel, 4.0 * std::numeric_limits<double>::epsilon() * longest / depth);
+}
+
+enum class Kind { n15, n63, mixed, few, hull, sliver, wall };
 enum class Depth { shallow, deep, near_miss };
 
 struct Family {
@@ -51,6 +69,12 @@ std::vector<Vec2> random_body(Kind k, std::mt19937_64& rng) {
       std::uniform_int_distribution<int> n(3, 63), pick(0, 3);
       const int p = pick(rng);
       return regular_polygon(p == 0 ? 15 : (p == 1 ? 63 : n(rng)), r, phase(rng));
+    }
+    case Kind::wall: {
+      // A floor or wall 40 particle radii long and 3 thick: a particle's
+      // centre lies inside its bounding circle, unless it sits off the end.
+      const double hx = 20.0 * r, hy = 1.5 * r;
+      return {Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)};
     }
     case Kind::few: {  // triangles to hexagons: deep overlaps cross 4 or 6 times
       std::uniform_int_distribution<int> n(3, 6);
@@ -91,7 +115,7 @@ std::vector<Vec2> random_body(Kind k, std::mt19937_64& rng) {
 
 struct Stats {
   double area = 0, crossing = 0, length = 0, normal = 0, point = 0, centroid = 0;
-  int overlapping = 0, separate = 0, contained = 0, near_miss_circles_overlap = 0, multi = 0, ill_conditioned = 0;
+  int overlapping = 0, separate = 0, touching = 0, contained = 0, near_miss_circles_overlap = 0, multi = 0, ill_conditioned = 0;
   int crossing_histogram[9] = {};
 };
 
@@ -120,6 +144,9 @@ TEST_P(OverlapMatchesCgal, AreaCrossingPointsAndContactLineAgreeWithExactInterse
     const Shape sj = place(bj, si.position + (touch - depth) * u, rot_j);
 
     const Overlap o = overlap(si.view(), sj.view());
+    const double rel = f.kind_i == Kind::wall   ? wall_tolerance(si, std::abs(depth))
+                       : f.kind_j == Kind::wall ? wall_tolerance(sj, std::abs(depth))
+                                                : kRel;
     const ExactOverlap e = exact_overlap(si, sj);
     std::ostringstream context;
     context << f.name << " pair " << pair << " (depth " << depth / r << " r)\n  i = " << describe(si)
@@ -136,7 +163,19 @@ TEST_P(OverlapMatchesCgal, AreaCrossingPointsAndContactLineAgreeWithExactInterse
 
     if (f.depth == Depth::near_miss && (sj.position - si.position).norm() < si.radius + sj.radius)
       ++st.near_miss_circles_overlap;
-    if (e.empty) {
+    // overlap.h: an overlap of area at most 1e-15 (r_i + r_j)^2 counts as
+    // touching, i.e. separate (a corner pressed a nanometre into a long wall).
+    const double touching = 1e-15 * (si.radius + sj.radius) * (si.radius + sj.radius);
+    const bool below_touching = !e.empty && !e.contained && e.area < touching * (1.0 - 1e-6);
+    const bool at_touching = !e.empty && !e.contained && !below_touching && e.area <= touching * (1.0 + 1e-6);
+    if (at_touching) continue;  // either answer is right within the rounding of the area
+    if (below_touching) {
+      ++st.touching;
+      if (o.status != OverlapStatus::separate || o.overlap_area != 0.0) {
+        pair_failed = true;
+        ADD_FAILURE() << "expected separate (an overlap below the touching area " << touching << ")\n" << where;
+      }
+    } else if (e.empty) {
       ++st.separate;
       if (o.status != OverlapStatus::separate || o.overlap_area != 0.0) {
         pair_failed = true;
@@ -156,16 +195,16 @@ TEST_P(OverlapMatchesCgal, AreaCrossingPointsAndContactLineAgreeWithExactInterse
         ADD_FAILURE() << "expected status overlapping\n" << where;
       }
       const double area_err = std::abs(o.overlap_area - e.area) / e.area;
-      expect_below(area_err, kRel, "relative area error");
+      expect_below(area_err, rel, "relative area error");
       const double centroid_err = (o.overlap_centroid - e.centroid).norm() / r;
-      expect_below(centroid_err, kRel, "centroid error / r");
+      expect_below(centroid_err, rel, "centroid error / r");
       st.area = std::max(st.area, area_err);
       st.centroid = std::max(st.centroid, centroid_err);
       const int nc = static_cast<int>(e.crossings.size());
       ++st.crossing_histogram[std::min(nc, 8)];
       ASSERT_EQ(o.crossing_count, nc) << where;
       const double length_err = std::abs(o.contact_length - e.contact_length) / e.contact_length;
-      expect_below(length_err, kRel, "relative contact length error");
+      expect_below(length_err, rel, "relative contact length error");
       st.length = std::max(st.length, length_err);
       if (nc == 2) {
         // S1, S2 against the two exact crossing points, as a set.
@@ -173,10 +212,10 @@ TEST_P(OverlapMatchesCgal, AreaCrossingPointsAndContactLineAgreeWithExactInterse
         const double same = std::max((o.s1 - c0).norm(), (o.s2 - c1).norm());
         const double swapped = std::max((o.s1 - c1).norm(), (o.s2 - c0).norm());
         const double crossing_err = std::min(same, swapped) / r;
-        expect_below(crossing_err, kRel, "crossing point error / r");
+        expect_below(crossing_err, rel, "crossing point error / r");
         st.crossing = std::max(st.crossing, crossing_err);
         const double chord_err = std::abs(o.contact_length - (c1 - c0).norm()) / (c1 - c0).norm();
-        expect_below(chord_err, kRel, "relative error of |S1 S2|");
+        expect_below(chord_err, rel, "relative error of |S1 S2|");
       } else {
         ++st.multi;
       }
@@ -188,8 +227,8 @@ TEST_P(OverlapMatchesCgal, AreaCrossingPointsAndContactLineAgreeWithExactInterse
       if (fallback || e.cap_vector_norm > 1e-6 * e.cap_sum) {
         const double point_err = (o.contact_point - e.contact_point).norm() / r;
         const double normal_err = (o.normal - e.normal).norm();
-        expect_below(point_err, kRel, "contact point error / r");
-        expect_below(normal_err, kRel, "normal error");
+        expect_below(point_err, rel, "contact point error / r");
+        expect_below(normal_err, rel, "normal error");
         st.point = std::max(st.point, point_err);
         st.normal = std::max(st.normal, normal_err);
       } else {
@@ -199,7 +238,7 @@ TEST_P(OverlapMatchesCgal, AreaCrossingPointsAndContactLineAgreeWithExactInterse
     if (pair_failed) ++failures;
   }
   std::cout << "[ stats    ] " << f.name << ": " << st.overlapping << " overlapping, " << st.separate
-            << " separate, " << st.contained << " contained (" << st.near_miss_circles_overlap
+            << " separate, " << st.touching << " touching, " << st.contained << " contained (" << st.near_miss_circles_overlap
             << " near misses with overlapping circles), crossings histogram [2]=" << st.crossing_histogram[2]
             << " [4]=" << st.crossing_histogram[4] << " [6]=" << st.crossing_histogram[6]
             << " [8+]=" << st.crossing_histogram[8] << ", ill-conditioned normals " << st.ill_conditioned
@@ -229,7 +268,12 @@ INSTANTIATE_TEST_SUITE_P(
         Family{"few_deep", 600, 1014, Kind::few, Kind::few, Depth::deep, kNear},
         Family{"sliver_deep", 600, 1015, Kind::sliver, Kind::sliver, Depth::deep, kNear},
         Family{"sliver_shallow", 300, 1016, Kind::sliver, Kind::mixed, Depth::shallow, kNear},
-        Family{"near_miss", 600, 1013, Kind::mixed, Kind::mixed, Depth::near_miss, kNear}),
+        Family{"near_miss", 600, 1013, Kind::mixed, Kind::mixed, Depth::near_miss, kNear},
+        Family{"n15_wall_shallow", 1200, 1017, Kind::n15, Kind::wall, Depth::shallow, kFar},
+        Family{"wall_n63_shallow", 800, 1018, Kind::wall, Kind::n63, Depth::shallow, kFar},
+        Family{"mixed_wall_deep", 800, 1019, Kind::mixed, Kind::wall, Depth::deep, kNear},
+        Family{"hull_wall_shallow", 500, 1020, Kind::hull, Kind::wall, Depth::shallow, kNear},
+        Family{"wall_mixed_near_miss", 600, 1021, Kind::wall, Kind::mixed, Depth::near_miss, kFar}),
     [](const ::testing::TestParamInfo<Family>& info) { return std::string(info.param.name); });
 
 }  // namespace
