@@ -1,10 +1,10 @@
 // Throughput of the exact contact geometry, overlap(), in pairs per second,
-// for regular 15- and 63-gons at shallow and deep overlaps and for near misses
-// (bounding circles overlap, polygons do not). In the same process a
+// for regular 15- and 63-gons at shallow and deep overlaps, for near misses
+// (bounding circles overlap, polygons do not) and for particles resting on a
+// floor (a rectangle 40 r long, shallow overlaps). In the same process a
 // brute-force baseline clips every edge against every edge (Sutherland-Hodgman,
 // O(n m)) and computes the same area, centroid and crossing points, so the
-// speed-up is a ratio of two numbers measured under the same conditions; a
-// third variant runs overlap() itself with its angular windows defeated.
+// speed-up is a ratio of two numbers measured under the same conditions.
 // items_per_second is pairs per second.
 //
 //   bench_overlap --benchmark_counters_tabular=true
@@ -82,7 +82,7 @@ double touching_distance(const Shape& i, const Shape& j, const Vec2& u) {
   return best;
 }
 
-enum Placement { kShallow = 0, kDeep = 1, kNearMiss = 2 };
+enum Placement { kShallow = 0, kDeep = 1, kNearMiss = 2, kOnFloor = 3 };
 
 struct Pair {
   Shape i, j;
@@ -91,9 +91,13 @@ struct Pair {
 // 1024 random pairs of n-gons (circumradius 0.75-1.25 mm, random orientation
 // and approach direction) at the given placement: shallow = penetration
 // 1e-6..1e-2 r (log-uniform), deep = 0.05..0.5 r, near miss = a gap of
-// 1e-6..1e-2 r with overlapping bounding circles.
+// 1e-6..1e-2 r with overlapping bounding circles; on a floor = j is a
+// rectangle 40 r x 3 r below i, anywhere along it, pressed in 1e-4..1e-2 r
+// (the weight of a pile 50 particles high presses its bottom row ~1e-3 r;
+// far shallower contacts with a long edge are rounded beyond the 1e-9 the
+// baseline is checked to, see overlap_cgal_test.cpp).
 const std::vector<Pair>& pairs(int n, int placement) {
-  static std::array<std::array<std::vector<Pair>, 3>, 2> cache;
+  static std::array<std::array<std::vector<Pair>, 4>, 2> cache;
   std::vector<Pair>& out = cache[n == 15 ? 0 : 1][placement];
   if (!out.empty()) return out;
   std::mt19937_64 rng(12345 + 7 * n + placement);
@@ -102,6 +106,14 @@ const std::vector<Pair>& pairs(int n, int placement) {
     const double ri = 0.75e-3 + 0.5e-3 * unit(rng), rj = 0.75e-3 + 0.5e-3 * unit(rng);
     const double rot_i = 2 * M_PI * unit(rng), rot_j = 2 * M_PI * unit(rng);
     Shape a = place(regular_polygon(n, ri), Vec2(1e-3 * unit(rng), 1e-3 * unit(rng)), rot_i);
+    if (placement == kOnFloor) {
+      const double hx = 20.0 * ri, hy = 1.5 * ri;
+      const Shape floor = place({Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)}, Vec2::Zero(), 0.0);
+      const Vec2 u = Vec2(hx * (1.8 * unit(rng) - 0.9), -hy - ri).normalized();
+      const double d = touching_distance(a, floor, u) - ri * std::pow(10.0, -4.0 + 2.0 * unit(rng));
+      out.push_back({a, place(floor.body, a.position + d * u, 0.0)});
+      continue;
+    }
     Shape b = place(regular_polygon(n, rj), Vec2::Zero(), rot_j);
     const double phi = 2 * M_PI * unit(rng);
     const Vec2 u(std::cos(phi), std::sin(phi));
@@ -118,22 +130,20 @@ const std::vector<Pair>& pairs(int n, int placement) {
 }
 
 const char* placement_name(int p) {
-  return p == kShallow ? "shallow" : (p == kDeep ? "deep" : "near_miss");
+  return p == kShallow ? "shallow" : p == kDeep ? "deep" : p == kNearMiss ? "near_miss" : "on_floor";
 }
 
 // The benchmark's 1,024 pairs (range 0: corners, range 1: placement) as
-// views, with the bounding radii scaled by `radius_scale`.
+// views.
 struct Views {
   std::vector<PolygonView> i, j;
 };
 
-Views views(const benchmark::State& state, double radius_scale = 1.0) {
+Views views(const benchmark::State& state) {
   Views v;
   for (const Pair& p : pairs(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)))) {
     v.i.push_back(p.i.view());
     v.j.push_back(p.j.view());
-    v.i.back().radius *= radius_scale;
-    v.j.back().radius *= radius_scale;
   }
   return v;
 }
@@ -153,15 +163,6 @@ void time_pairs(benchmark::State& state, const Views& v, Contact contact) {
 
 void BM_Overlap(benchmark::State& state) {
   time_pairs(state, views(state), [](const PolygonView& i, const PolygonView& j) { return overlap(i, j); });
-}
-
-// overlap() itself with the angular windows defeated: bounding radii ten
-// times too large put each centre inside the other's circle, so every edge
-// of both polygons is tested against every edge (the same arithmetic
-// otherwise). It isolates what the windows save.
-void BM_OverlapAllEdges(benchmark::State& state) {
-  time_pairs(state, views(state, 10.0),
-             [](const PolygonView& i, const PolygonView& j) { return overlap(i, j); });
 }
 
 // The brute-force baseline: clip all of i by every edge of j, then the area,
@@ -242,12 +243,11 @@ void BM_BruteForce(benchmark::State& state) {
 
 void Args(benchmark::internal::Benchmark* b) {
   for (int n : {15, 63})
-    for (int p : {kShallow, kDeep, kNearMiss}) b->Args({n, p});
+    for (int p : {kShallow, kDeep, kNearMiss, kOnFloor}) b->Args({n, p});
   b->ArgNames({"n", "placement"});
 }
 
 BENCHMARK(BM_Overlap)->Apply(Args);
-BENCHMARK(BM_OverlapAllEdges)->Apply(Args);
 BENCHMARK(BM_BruteForce)->Apply(Args);
 
 }  // namespace
