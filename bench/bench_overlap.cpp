@@ -108,7 +108,8 @@ const std::vector<Pair>& pairs(int n, int placement) {
     Shape a = place(regular_polygon(n, ri), Vec2(1e-3 * unit(rng), 1e-3 * unit(rng)), rot_i);
     if (placement == kOnFloor) {
       const double hx = 20.0 * ri, hy = 1.5 * ri;
-      const Shape floor = place({Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)}, Vec2::Zero(), 0.0);
+      const Shape floor =
+          place({Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)}, Vec2::Zero(), 0.0);
       const Vec2 u = Vec2(hx * (1.8 * unit(rng) - 0.9), -hy - ri).normalized();
       const double d = touching_distance(a, floor, u) - ri * std::pow(10.0, -4.0 + 2.0 * unit(rng));
       out.push_back({a, place(floor.body, a.position + d * u, 0.0)});

@@ -212,6 +212,12 @@ inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& 
 // a, cos a = |q - x| / rp, about u. The distance is shortened by a margin
 // far above the rounding of q (so the cone is never too narrow). A particle
 // resting on a floor then tests two or three of its edges, not all of them.
+// The point of the segment from a to a + ab nearest to x.
+inline Vec2 nearest_on_segment(const Vec2& a, const Vec2& ab, const Vec2& x) {
+  const double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return a + t * ab;
+}
+
 EdgeWindow facing_window(const PolygonView& p, const PolygonView& o, double rp) {
   const EdgeWindow all{0, p.n, true};
   const Vec2& x = p.centre;
@@ -221,10 +227,8 @@ EdgeWindow facing_window(const PolygonView& p, const PolygonView& o, double rp) 
   for (int k = 0; k < o.n; ++k) {
     const Vec2& a = o.corners[k];
     const Vec2 ab = o.corners[k + 1 == o.n ? 0 : k + 1] - a;
-    const Vec2 ax = x - a;
-    if (cross(ab, ax) < 0.0) outside = true;  // x beyond edge k's line
-    const double t = std::clamp(ax.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const Vec2 y = a + t * ab;
+    if (cross(ab, x - a) < 0.0) outside = true;  // x beyond edge k's line
+    const Vec2 y = nearest_on_segment(a, ab, x);
     const double d2 = (y - x).squaredNorm();
     if (d2 < best) {
       best = d2;
@@ -305,9 +309,7 @@ bool inside_all(const PolygonView& p, const Vec2& x) {
 double distance_to_chain(const Vec2* c, int count, const Vec2& x) {
   double best = INFINITY;
   for (int e = 0; e < count; ++e) {
-    const Vec2 ab = c[e + 1] - c[e];
-    const double t = std::clamp((x - c[e]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (c[e] + t * ab - x).squaredNorm());
+    best = std::min(best, (nearest_on_segment(c[e], c[e + 1] - c[e], x) - x).squaredNorm());
   }
   return std::sqrt(best);
 }
@@ -446,8 +448,9 @@ Overlap general_overlap(const PolygonView& pi, const PolygonView& pj, const Loca
 
 // The steps: (1) bounding circles apart -> separate; (2) the edge windows
 // facing the lens of the two circles (or, for a polygon whose centre is in
-// the other's circle, facing the other's nearest point); (3) the window corners in a local frame
-// at the lens (rounding at the contact's scale, not the world position's);
+// the other's circle, facing the other's nearest point); (3) the window
+// corners in a local frame at the lens (rounding at the contact's scale, not
+// the world position's);
 // (4) crossings of window edges; then for the usual two crossings in general
 // position the overlap polygon directly, otherwise: (5) corners inside the
 // other polygon; (6) the points ordered by a pseudo-angle about their mean;
