@@ -39,7 +39,7 @@ constexpr int kTileRows = 52;   // 40 d x 52 rows: about 2,000 particles
 // The settled 2k tile, built once and cached.
 const Checkpoint& settled_tile() {
   static const Checkpoint tile = [] {
-    const fs::path cache = fs::temp_directory_path() / "polygran_bench_tile_v1.pgc";
+    const fs::path cache = fs::temp_directory_path() / "polygran_bench_tile_v2.pgc";
     if (fs::exists(cache)) {
       try {
         return read_checkpoint(cache);
@@ -83,6 +83,7 @@ World pile(int copies, int threads, double k_coh) {
       w.add_particle(corners, 5000.0, p.velocity[k], p.angular_velocity[k], 0);
     }
   }
+  w.record_contact_details(false);  // as a run between its frames
   for (int k = 0; k < 200; ++k) w.step();  // contacts and springs in place
   return w;
 }
@@ -140,6 +141,7 @@ void BM_Checkpoint(benchmark::State& state, const std::string& path) {
   s.threads = static_cast<int>(state.range(0));
   World w(s);
   load_checkpoint(path, w);  // keeps the thread count, takes every other setting
+  w.record_contact_details(false);
   for (int k = 0; k < 20; ++k) w.step();
   for (auto _ : state) w.step();
   report_steps(state, w, s.threads);

@@ -40,10 +40,15 @@ std::vector<ContactSample> contact_samples(const ContactList& particle_contacts,
                                            const ContactList& wall_contacts) {
   std::vector<ContactSample> out;
   out.reserve(particle_contacts.items.size() + wall_contacts.items.size());
-  for (const Contact& c : particle_contacts.items)
-    out.push_back({c.i, c.j, c.contact_length, c.overlap_area});
-  for (const Contact& c : wall_contacts.items)
-    out.push_back({c.i, -1 - c.j, c.contact_length, c.overlap_area});
+  auto add = [&](const ContactList& list, bool walls) {
+    const std::vector<ContactDetail>& details = list.required_details("contact analysis");
+    for (std::size_t k = 0; k < list.items.size(); ++k) {
+      const Contact& c = list.items[k];
+      out.push_back({c.i, walls ? -1 - c.j : c.j, details[k].contact_length, details[k].overlap_area});
+    }
+  };
+  add(particle_contacts, false);
+  add(wall_contacts, true);
   return out;
 }
 

@@ -5,6 +5,8 @@
 // spring and the contact's age persist from one step to the next.
 #pragma once
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "geometry/vec2.h"
@@ -12,14 +14,20 @@
 namespace polygran {
 
 struct Contact {
-  // What the next steps read (the accumulation of forces, the history of the
-  // pair) comes first, on the record's first cache line.
+  // What a step reads back: the accumulation of forces, and next step the
+  // pair's history. 56 bytes; the details below are kept apart because only
+  // the steps that are written or analysed need them, and every other step
+  // would stream them through memory for nothing.
   int i = 0;  // particle index
   int j = 0;  // particle index (j > i), or wall index for a wall contact
   Vec2 contact_point = Vec2::Zero();  // where the forces act
   Vec2 force_on_j = Vec2::Zero(); // N, total (normal, cohesive, tangential)
   double spring = 0.0;            // N, the Cundall-Strack spring (history)
   double start_time = 0.0;        // s, when this pair came into contact
+};
+
+// The geometry and the force split of one contact, for output and analysis.
+struct ContactDetail {
   // Geometry of this step (see geometry/overlap.h for the conventions).
   double overlap_area = 0.0;    // m^2
   double contact_length = 0.0;  // m
@@ -39,8 +47,22 @@ struct ContactList {
   std::vector<Contact> items;
   std::vector<int> first;  // size: number of particles
   std::vector<int> count;
+  // details[c] belongs to items[c]; empty when the step that found these
+  // contacts was not asked for them (World::record_contact_details).
+  std::vector<ContactDetail> details;
 
   int size() const { return static_cast<int>(items.size()); }
+  bool has_details() const { return details.size() == items.size(); }
+  // The details, for a reader that cannot do without them (`reader` names it
+  // in the error).
+  const std::vector<ContactDetail>& required_details(const std::string& reader) const {
+    if (!has_details())
+      throw std::logic_error(reader + ": the contact details (geometry, force split) of these " +
+                             std::to_string(items.size()) +
+                             " contacts were not recorded; expected a step run with "
+                             "World::record_contact_details(true)");
+    return details;
+  }
 
   // The contact (i, j) of this list, or nullptr.
   const Contact* find(int i, int j) const {

@@ -150,20 +150,26 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
     b.mass = p.mass[k];
     return b;
   };
-  auto record = [&](Contact& c, const Overlap& g, const ContactForces& f, const Contact* old) {
-    c.overlap_area = g.overlap_area;
-    c.contact_length = g.contact_length;
-    c.normal = g.normal;
+  auto record = [&](Part part, int i, int j, const Overlap& g, const ContactForces& f,
+                    const Contact* old) {
+    Contact& c = scratch.list[part].emplace_back();
+    c.i = i;
+    c.j = j;
     c.contact_point = f.point;
-    c.s1 = g.s1;
-    c.s2 = g.s2;
-    c.normal_force = f.normal_force;
-    c.cohesive_force = f.cohesive_force;
-    c.tangential_force = f.tangential_force;
-    c.spring = f.spring;
-    c.sliding = f.sliding;
     c.force_on_j = f.force_on_j;
+    c.spring = f.spring;
     c.start_time = old ? old->start_time : time_;
+    if (!record_details_) return;
+    ContactDetail& d = scratch.details[part].emplace_back();
+    d.overlap_area = g.overlap_area;
+    d.contact_length = g.contact_length;
+    d.normal = g.normal;
+    d.s1 = g.s1;
+    d.s2 = g.s2;
+    d.normal_force = f.normal_force;
+    d.cohesive_force = f.cohesive_force;
+    d.tangential_force = f.tangential_force;
+    d.sliding = f.sliding;
   };
   auto too_deep = [&](const Overlap& g, double smaller_area) {
     return g.overlap_area > settings_.limits.max_overlap_fraction * smaller_area;
@@ -201,10 +207,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       const Contact* old = previous_contacts_.find(i, j);
       const ContactForces f =
           contact_forces(g, mi, motion(j), old ? old->spring : 0.0, dt, law);
-      Contact& c = pairs.emplace_back();
-      c.i = i;
-      c.j = j;
-      record(c, g, f, old);
+      record(kPairs, i, j, g, f, old);
       scratch.pair_j.push_back(j);
     });
     for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
@@ -235,10 +238,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       fixed.centre = wall.centre;
       const Contact* old = previous_wall_contacts_.find(i, w);
       const ContactForces f = contact_forces(g, mi, fixed, old ? old->spring : 0.0, dt, law);
-      Contact& c = on_walls.emplace_back();
-      c.i = i;
-      c.j = w;
-      record(c, g, f, old);
+      record(kWalls, i, w, g, f, old);
     }
     index(contacts_, i, pairs_before, pairs.size());
     index(wall_contacts_, i, walls_before, on_walls.size());
@@ -264,9 +264,11 @@ void World::gather_begin(ContactList& list, Part part) {
   const bool pairs = part == kPairs;
   if (scratch_.size() == 1) {
     list.items.swap(scratch_[0].list[part]);
+    list.details.swap(scratch_[0].details[part]);
     if (pairs) pair_j_.swap(scratch_[0].pair_j);
   } else {
     list.items.resize(total);
+    list.details.resize(record_details_ ? total : 0);
     if (pairs) pair_j_.resize(total);
   }
 }
@@ -276,6 +278,7 @@ void World::gather_share(ContactList& list, Part part, int t, int begin, int end
   const std::size_t offset = s.offset[part];
   if (scratch_.size() > 1) {
     std::copy(s.list[part].begin(), s.list[part].end(), list.items.begin() + offset);
+    std::copy(s.details[part].begin(), s.details[part].end(), list.details.begin() + offset);
     if (part == kPairs) std::copy(s.pair_j.begin(), s.pair_j.end(), pair_j_.begin() + offset);
   }
   if (offset > 0)
@@ -337,7 +340,7 @@ void World::balance_shares(int nt) {
 }
 
 // Contacts where each particle is the j side, in contact order (counting
-// sort), from the j of each contact in a compact copy (the records are 160
+// sort), from the j of each contact in a compact copy (the records are 56
 // bytes).
 void World::index_incoming() {
   const int n = particles_.size();
@@ -371,8 +374,10 @@ void World::compute_forces() {
     const int begin = pair_share_[t], end = pair_share_[t + 1];
     cells_.fill(particles_.position, particles_.radius);
     ThreadScratch& s = scratch_[t];
-    s.list[kPairs].clear();
-    s.list[kWalls].clear();
+    for (const Part part : {kPairs, kWalls}) {
+      s.list[part].clear();
+      s.details[part].clear();
+    }
     s.pair_j.clear();
     s.error.clear();
     evaluate_pairs(begin, end, s);

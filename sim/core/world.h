@@ -55,9 +55,17 @@ class World {
 
   void step();
 
+  // Whether the force evaluations record each contact's details (geometry,
+  // force split) besides what the dynamics needs. On by default; a run turns
+  // them on only for the steps it writes or analyses: recording every step
+  // costs 9% of a step in memory traffic. The dynamics does not depend on it.
+  void record_contact_details(bool on) { record_details_ = on; }
+  bool records_contact_details() const { return record_details_; }
+
   // Replaces the whole state, as a checkpoint restores it: particle arrays
   // (world_corners are recomputed), walls, the contacts of the last force
-  // evaluation (which carry the tangential springs), and the clock. The forces
+  // evaluation (which carry the tangential springs; their details if they
+  // were recorded), and the clock. The forces
   // in `particles` must be those of that evaluation, so that the next step
   // continues exactly as the saved run would have.
   void restore(Particles particles, ParticleInfo info, std::vector<Wall> walls,
@@ -97,6 +105,7 @@ class World {
   // vectors all through a step, and sharing a line would serialise them.
   struct alignas(64) ThreadScratch {
     std::vector<Contact> list[2];  // this thread's contacts, by Part
+    std::vector<ContactDetail> details[2];  // their details, when recorded
     std::vector<int> pair_j;         // the j of each of list[kPairs]
     std::size_t offset[2] = {0, 0};  // where they start in the joined lists
     std::vector<int> cursor;
@@ -126,6 +135,7 @@ class World {
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool forces_valid_ = false;
+  bool record_details_ = true;
 };
 
 }  // namespace polygran

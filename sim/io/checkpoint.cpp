@@ -71,22 +71,29 @@ void put_contacts(Out& out, const ContactList& list) {
   for (const Contact& c : list.items) {
     out.pod(static_cast<std::int32_t>(c.i));
     out.pod(static_cast<std::int32_t>(c.j));
-    out.pod(c.overlap_area);
-    out.pod(c.contact_length);
-    out.vec2(c.normal);
     out.vec2(c.contact_point);
-    out.vec2(c.s1);
-    out.vec2(c.s2);
-    out.pod(c.normal_force);
-    out.pod(c.cohesive_force);
-    out.pod(c.tangential_force);
-    out.pod(c.spring);
-    out.pod(static_cast<std::uint8_t>(c.sliding ? 1 : 0));
     out.vec2(c.force_on_j);
+    out.pod(c.spring);
     out.pod(c.start_time);
   }
   out.array(list.first);
   out.array(list.count);
+  // The details are saved when the step had them (a checkpoint written with
+  // a frame), so that the analysis of a finished run reads them back.
+  const bool details = !list.items.empty() && list.has_details();
+  out.pod(static_cast<std::uint8_t>(details ? 1 : 0));
+  if (!details) return;
+  for (const ContactDetail& d : list.details) {
+    out.pod(d.overlap_area);
+    out.pod(d.contact_length);
+    out.vec2(d.normal);
+    out.vec2(d.s1);
+    out.vec2(d.s2);
+    out.pod(d.normal_force);
+    out.pod(d.cohesive_force);
+    out.pod(d.tangential_force);
+    out.pod(static_cast<std::uint8_t>(d.sliding ? 1 : 0));
+  }
 }
 
 // ---- reading ---------------------------------------------------------------
@@ -160,8 +167,9 @@ class In {
   const std::string& source_;
 };
 
-// Size of one serialised contact.
-constexpr std::size_t kContactBytes = 2 * 4 + 2 * 8 + 4 * 16 + 4 * 8 + 1 + 16 + 8;
+// Sizes of one serialised contact and of its details.
+constexpr std::size_t kContactBytes = 2 * 4 + 2 * 16 + 2 * 8;
+constexpr std::size_t kDetailBytes = 2 * 8 + 3 * 16 + 3 * 8 + 1;
 
 void get_contacts(In& in, ContactList& list) {
   const std::uint64_t n = in.count(kContactBytes, "contacts");
@@ -169,24 +177,33 @@ void get_contacts(In& in, ContactList& list) {
   for (Contact& c : list.items) {
     c.i = in.pod<std::int32_t>("contact i");
     c.j = in.pod<std::int32_t>("contact j");
-    c.overlap_area = in.pod<double>("contact");
-    c.contact_length = in.pod<double>("contact");
-    c.normal = in.vec2("contact");
     c.contact_point = in.vec2("contact");
-    c.s1 = in.vec2("contact");
-    c.s2 = in.vec2("contact");
-    c.normal_force = in.pod<double>("contact");
-    c.cohesive_force = in.pod<double>("contact");
-    c.tangential_force = in.pod<double>("contact");
-    c.spring = in.pod<double>("contact");
-    const auto sliding = in.pod<std::uint8_t>("contact");
-    if (sliding > 1) in.fail("contact sliding flag " + std::to_string(sliding) + ", expected 0 or 1");
-    c.sliding = sliding == 1;
     c.force_on_j = in.vec2("contact");
+    c.spring = in.pod<double>("contact");
     c.start_time = in.pod<double>("contact");
   }
   in.array(list.first, "contact index");
   in.array(list.count, "contact index");
+  const auto has_details = in.pod<std::uint8_t>("contact details flag");
+  if (has_details > 1)
+    in.fail("contact details flag " + std::to_string(has_details) + ", expected 0 or 1");
+  list.details.clear();
+  if (has_details == 0) return;
+  in.need(n * kDetailBytes, "contact details");
+  list.details.resize(n);
+  for (ContactDetail& d : list.details) {
+    d.overlap_area = in.pod<double>("contact details");
+    d.contact_length = in.pod<double>("contact details");
+    d.normal = in.vec2("contact details");
+    d.s1 = in.vec2("contact details");
+    d.s2 = in.vec2("contact details");
+    d.normal_force = in.pod<double>("contact details");
+    d.cohesive_force = in.pod<double>("contact details");
+    d.tangential_force = in.pod<double>("contact details");
+    const auto sliding = in.pod<std::uint8_t>("contact details");
+    if (sliding > 1) in.fail("contact sliding flag " + std::to_string(sliding) + ", expected 0 or 1");
+    d.sliding = sliding == 1;
+  }
 }
 
 // Consistency of the parsed state (a checksum-valid file written by a buggy

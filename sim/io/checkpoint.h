@@ -10,8 +10,9 @@
 //   bytes 28..31  uint32 CRC-32 (zlib) of bytes 0..27
 //   bytes 32..    payload: settings, clock, particle arrays (forces and torques
 //                 of the last evaluation and the shapes included), particle
-//                 info, walls, contacts and wall contacts with every field,
-//                 the caller's run-state blob.
+//                 info, walls, contacts and wall contacts (with their details
+//                 when the saved step recorded them), the caller's run-state
+//                 blob.
 // The file is written to NAME.tmp, fsync'ed and renamed, so a kill leaves the
 // previous checkpoint intact.
 #pragma once
@@ -28,7 +29,8 @@
 
 namespace polygran {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: contact details apart from the contacts, and optional.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 inline constexpr char kCheckpointMagic[9] = "PGRNCKPT";
 
 // A checkpoint that cannot be loaded: missing, of another format version,

@@ -315,6 +315,8 @@ vtkSmartPointer<vtkPolyData> contacts_part(const World& world) {
   const ParticleInfo& info = world.info();
   const std::vector<Contact>& pc = world.contacts().items;
   const std::vector<Contact>& wc = world.wall_contacts().items;
+  const std::vector<ContactDetail>& pc_details = world.contacts().required_details("frame output");
+  const std::vector<ContactDetail>& wc_details = world.wall_contacts().required_details("frame output");
   const int n = static_cast<int>(pc.size() + wc.size());
   std::vector<Vec2> ends;
   ends.reserve(2 * n);
@@ -333,24 +335,24 @@ vtkSmartPointer<vtkPolyData> contacts_part(const World& world) {
   auto age = make_array<vtkDoubleArray>("age", 1, n);
   const double now = world.time();
   int k = 0;
-  auto put = [&](const Contact& c, int j_value) {
-    ends.push_back(c.s1);
-    ends.push_back(c.s2);
+  auto put = [&](const Contact& c, const ContactDetail& d, int j_value) {
+    ends.push_back(d.s1);
+    ends.push_back(d.s2);
     i->SetValue(k, info.id[c.i]);
     j->SetValue(k, j_value);
-    fn->SetValue(k, c.normal_force);
-    fc->SetValue(k, c.cohesive_force);
-    ft->SetValue(k, c.tangential_force);
-    length->SetValue(k, c.contact_length);
-    area->SetValue(k, c.overlap_area);
-    sliding->SetValue(k, c.sliding ? 1 : 0);
-    const double nv[3] = {c.normal.x(), c.normal.y(), 0.0};
+    fn->SetValue(k, d.normal_force);
+    fc->SetValue(k, d.cohesive_force);
+    ft->SetValue(k, d.tangential_force);
+    length->SetValue(k, d.contact_length);
+    area->SetValue(k, d.overlap_area);
+    sliding->SetValue(k, d.sliding ? 1 : 0);
+    const double nv[3] = {d.normal.x(), d.normal.y(), 0.0};
     normal->SetTypedTuple(k, nv);
     age->SetValue(k, now - c.start_time);
     ++k;
   };
-  for (const Contact& c : pc) put(c, info.id[c.j]);
-  for (const Contact& c : wc) put(c, -1 - c.j);
+  for (std::size_t c = 0; c < pc.size(); ++c) put(pc[c], pc_details[c], info.id[pc[c].j]);
+  for (std::size_t c = 0; c < wc.size(); ++c) put(wc[c], wc_details[c], -1 - wc[c].j);
 
   auto pd = vtkSmartPointer<vtkPolyData>::New();
   set_points(pd, ends);

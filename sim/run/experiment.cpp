@@ -11,7 +11,7 @@ std::string CraterExperiment::status() const {
 }
 
 void SettlingExperiment::after_step(World& world) {
-  if (done_ || world.time() + 1e-12 < next_check_) return;
+  if (!looks_at(world.time())) return;
   next_check_ = world.time() + check_interval_;
   const int n = world.particles().size();
   at_rest_ = n == 0 || world.kinetic_energy() / n < rest_energy_;

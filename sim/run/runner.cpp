@@ -164,6 +164,11 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
   // guard only bounds a protocol that would not.
   const double hard_stop = max_time + config_.real("protocol.check_interval") + 2.0 * dt;
   while (!experiment_->done() && w.time() < hard_stop) {
+    // The contacts' details only for the steps that are written or analysed:
+    // a frame's, and those after which the experiment looks and may end.
+    const double next = w.time() + dt;
+    w.record_contact_details(next >= next_frame_time_ - 0.5 * dt || experiment_->looks_at(next) ||
+                             next >= hard_stop);
     w.step();
     experiment_->after_step(w);
     if (experiment_->done()) break;  // the last frame, with the regions, is written below

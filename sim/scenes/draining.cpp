@@ -47,7 +47,7 @@ void DrainingProtocol::finish(DrainOutcome outcome) {
 }
 
 void DrainingProtocol::after_step(World& world) {
-  if (phase_ == DrainPhase::done || world.time() + 1e-12 < next_check_) return;
+  if (!looks_at(world.time())) return;
   next_check_ = world.time() + criteria_.check_interval;
   const double t = world.time();
   const int n = world.particles().size();

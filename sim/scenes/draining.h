@@ -42,6 +42,8 @@ class DrainingProtocol {
 
   // Called after every step; acts every check_interval.
   void after_step(World& world);
+  // Whether after_step at simulated time `time` acts (and may end the run).
+  bool looks_at(double time) const { return phase_ != DrainPhase::done && time + 1e-12 >= next_check_; }
   bool done() const { return phase_ == DrainPhase::done; }
 
   DrainPhase phase() const { return phase_; }

@@ -113,12 +113,15 @@ TEST(ContactSamples, WorldListsAreMergedWithTheWallEncoding) {
   Contact c;
   c.i = 0;
   c.j = 2;
-  c.contact_length = 1e-5;
-  c.overlap_area = 2e-9;
+  ContactDetail d;
+  d.contact_length = 1e-5;
+  d.overlap_area = 2e-9;
   pp.items.push_back(c);
+  pp.details.push_back(d);
   c.i = 1;
   c.j = 0;  // wall 0
   pw.items.push_back(c);
+  pw.details.push_back(d);
   const std::vector<ContactSample> s = contact_samples(pp, pw);
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[0].j, 2);

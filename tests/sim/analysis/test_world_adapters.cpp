@@ -55,7 +55,7 @@ TEST(WorldAdapters, LiveWorldIsMeasuredThroughTheAdapters) {
   const CraterMeasurements m = measure_crater(grains, contacts, g);
   EXPECT_EQ(m.labels, (std::vector<int>{kRegionA, kRegionA, kRegionB}));
   EXPECT_EQ(m.contacts.length.count, 1);
-  EXPECT_NEAR(m.contacts.length.mean, world.contacts().items[0].contact_length / 0.002, 1e-12);
+  EXPECT_NEAR(m.contacts.length.mean, world.contacts().details[0].contact_length / 0.002, 1e-12);
   EXPECT_DOUBLE_EQ(m.coordination.A.mean, 2.0);  // one particle contact and the floor each
   EXPECT_DOUBLE_EQ(m.coordination.B.mean, 0.0);
   ASSERT_TRUE(m.slope_A.valid);

@@ -49,7 +49,8 @@ Collision head_on(int n, double v, const ContactLaw& law) {
       const double r_i = (ct.contact_point - w.particles().position[0]).norm();
       const double r_j = (ct.contact_point - w.particles().position[1]).norm();
       const double l_c = 4 * r_i * r_j / (r_i + r_j);
-      c.max_stiffness = std::max(c.max_stiffness, law.youngs_modulus * ct.contact_length / l_c);
+      const double contact_length = w.contacts().details[0].contact_length;
+      c.max_stiffness = std::max(c.max_stiffness, law.youngs_modulus * contact_length / l_c);
     } else if (touched) {
       break;
     }

@@ -11,6 +11,7 @@
 #include "contacts/linked_cells.h"
 #include "core/state_hash.h"
 #include "core/world.h"
+#include "geometry/overlap.h"
 #include "scenes/filling.h"
 
 namespace polygran {
@@ -72,6 +73,74 @@ TEST(Determinism, StateHashIsTheSameForOneAndTwoThreadsAndAcrossRuns) {
   EXPECT_EQ(one, run(1));
   EXPECT_EQ(one, run(3));  // an uneven split of the particles
 }
+
+// A run records the contacts' details (geometry, force split) only on the
+// steps it writes; the steps in between must evolve exactly as if they had
+// recorded them too, and the details of a recording step must be the same.
+class ContactDetails : public ::testing::TestWithParam<int> {};
+
+TEST_P(ContactDetails, RecordedOnSomeStepsLeaveTheDynamicsUnchanged) {
+  const int threads = GetParam();
+  World every = small_pile(4, threads, 1e5);
+  World some = small_pile(4, threads, 1e5);
+  int compared = 0;
+  for (int k = 0; k < 6000; ++k) {  // the rows land from step 2000 on
+    const bool record = k % 7 == 3;
+    some.record_contact_details(record);
+    every.step();
+    some.step();
+    ASSERT_EQ(state_hash(every), state_hash(some)) << "step " << k;
+    for (const auto& [a, b] : {std::pair(&every.contacts(), &some.contacts()),
+                               std::pair(&every.wall_contacts(), &some.wall_contacts())}) {
+      ASSERT_TRUE(a->has_details());
+      if (!record) {
+        EXPECT_TRUE(b->details.empty()) << "step " << k;
+        continue;
+      }
+      ASSERT_EQ(b->details.size(), a->details.size()) << "step " << k;
+      for (std::size_t c = 0; c < b->details.size(); ++c) {
+        // The positions are those the step evaluated: its geometry, recomputed, is the same.
+        const Contact& ct = b->items[c];
+        const ContactDetail& d = b->details[c];
+        const Particles& p = some.particles();
+        const Overlap g = overlap(p.view(ct.i), b == &some.contacts() ? p.view(ct.j)
+                                                                      : some.walls()[ct.j].view());
+        EXPECT_EQ(d.overlap_area, g.overlap_area);
+        EXPECT_EQ(d.contact_length, g.contact_length);
+        EXPECT_EQ(d.normal, g.normal);
+        const Vec2 force = (d.normal_force - d.cohesive_force) * d.normal +
+                           d.tangential_force * perp(d.normal);
+        EXPECT_NEAR((force - ct.force_on_j).norm(), 0.0, 1e-12 * ct.force_on_j.norm());
+      }
+      for (std::size_t c = 0; c < a->details.size(); ++c, ++compared) {
+        EXPECT_EQ(b->details[c].overlap_area, a->details[c].overlap_area);
+        EXPECT_EQ(b->details[c].contact_length, a->details[c].contact_length);
+        EXPECT_EQ(b->details[c].normal, a->details[c].normal);
+        EXPECT_EQ(b->details[c].s1, a->details[c].s1);
+        EXPECT_EQ(b->details[c].s2, a->details[c].s2);
+        EXPECT_EQ(b->details[c].normal_force, a->details[c].normal_force);
+        EXPECT_EQ(b->details[c].cohesive_force, a->details[c].cohesive_force);
+        EXPECT_EQ(b->details[c].tangential_force, a->details[c].tangential_force);
+        EXPECT_EQ(b->details[c].sliding, a->details[c].sliding);
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);  // the pile had contacts to compare
+  // A reader that needs the details of a step that did not record them is told so.
+  ASSERT_GT(some.contacts().size(), 0);
+  try {
+    some.contacts().required_details("the test's reader");
+    ADD_FAILURE() << "details of an unrecorded step were handed out";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the test's reader"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("record_contact_details(true)"), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, ContactDetails, ::testing::Values(1, 2),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "_threads";
+                         });
 
 TEST(BlowUp, TooLargeATimeStepStopsWithAMessageNamingStepParticleAndCause) {
   World w = small_pile(2, 0);

@@ -37,19 +37,24 @@ void expect_same_contacts(const ContactList& a, const ContactList& b, const char
     const Contact& y = b.items[k];
     EXPECT_EQ(x.i, y.i);
     EXPECT_EQ(x.j, y.j);
+    EXPECT_TRUE(same_bits(x.contact_point, y.contact_point)) << k;
+    EXPECT_TRUE(same_bits(x.spring, y.spring)) << k;
+    EXPECT_TRUE(same_bits(x.force_on_j, y.force_on_j)) << k;
+    EXPECT_TRUE(same_bits(x.start_time, y.start_time)) << k;
+  }
+  ASSERT_EQ(a.details.size(), b.details.size());
+  for (std::size_t k = 0; k < a.details.size(); ++k) {
+    const ContactDetail& x = a.details[k];
+    const ContactDetail& y = b.details[k];
     EXPECT_TRUE(same_bits(x.overlap_area, y.overlap_area)) << k;
     EXPECT_TRUE(same_bits(x.contact_length, y.contact_length)) << k;
     EXPECT_TRUE(same_bits(x.normal, y.normal)) << k;
-    EXPECT_TRUE(same_bits(x.contact_point, y.contact_point)) << k;
     EXPECT_TRUE(same_bits(x.s1, y.s1)) << k;
     EXPECT_TRUE(same_bits(x.s2, y.s2)) << k;
     EXPECT_TRUE(same_bits(x.normal_force, y.normal_force)) << k;
     EXPECT_TRUE(same_bits(x.cohesive_force, y.cohesive_force)) << k;
     EXPECT_TRUE(same_bits(x.tangential_force, y.tangential_force)) << k;
-    EXPECT_TRUE(same_bits(x.spring, y.spring)) << k;
     EXPECT_EQ(x.sliding, y.sliding) << k;
-    EXPECT_TRUE(same_bits(x.force_on_j, y.force_on_j)) << k;
-    EXPECT_TRUE(same_bits(x.start_time, y.start_time)) << k;
   }
 }
 
@@ -116,8 +121,13 @@ TEST_P(ResumeEqualsUninterrupted, BitForBit) {
     for (const Contact& c : first.contacts().items) springs += c.spring != 0.0;
     ASSERT_GT(springs, 5) << "too few tangential springs at the checkpoint";
     ASSERT_GT(first.wall_contacts().size(), 3);
+    // Saved between frames, as a run does: the last step recorded no details.
+    first.record_contact_details(false);
+    first.step();
     write_checkpoint(file, first, "{\"frames\": 7}");
   }
+  EXPECT_TRUE(read_checkpoint(file).contacts.details.empty());
+  EXPECT_TRUE(read_checkpoint(file).wall_contacts.details.empty());
 
   WorldSettings fresh;
   fresh.threads = threads.after;
@@ -126,8 +136,8 @@ TEST_P(ResumeEqualsUninterrupted, BitForBit) {
   EXPECT_EQ(load_checkpoint(file, resumed), "{\"frames\": 7}");
   EXPECT_EQ(resumed.settings().threads, threads.after);
   EXPECT_EQ(resumed.settings().law.k_coh, 5e4);
-  EXPECT_EQ(resumed.step_count(), n / 2);
-  for (int s = n / 2; s < n; ++s) resumed.step();
+  EXPECT_EQ(resumed.step_count(), n / 2 + 1);
+  for (int s = n / 2 + 1; s < n; ++s) resumed.step();
   expect_same_state(straight, resumed);
 
   // Sensitivity: a resume that loses the tangential springs is caught.
@@ -135,7 +145,7 @@ TEST_P(ResumeEqualsUninterrupted, BitForBit) {
   for (Contact& c : damaged.contacts.items) c.spring = 0.0;
   World lossy(fresh);
   restore_checkpoint(lossy, damaged);
-  for (int s = n / 2; s < n; ++s) lossy.step();
+  for (int s = n / 2 + 1; s < n; ++s) lossy.step();
   EXPECT_NE(state_hash(lossy), state_hash(straight));
 }
 
@@ -265,9 +275,10 @@ TEST(Checkpoint, AFlippedByteAnywhereIsRefused) {
   }
   // The header fields give their own messages.
   std::string bad = good;
-  bad[9] ^= 0x01;  // version 257
+  bad[9] ^= 0x01;  // version + 256
   put(file, bad);
-  expect_refused(file, {"version field reads 257", "expected 1", "header is corrupted"});
+  expect_refused(file, {"version field reads " + std::to_string(kCheckpointVersion + 256),
+                        "expected " + std::to_string(kCheckpointVersion), "header is corrupted"});
   bad = good;
   bad[29] ^= 0x10;  // the header CRC itself
   put(file, bad);
@@ -289,16 +300,18 @@ TEST(Checkpoint, ATruncatedFileIsRefused) {
 }
 
 TEST(Checkpoint, AnotherFormatVersionIsRefused) {
-  const fs::path file = scratch_dir() / "v2.pgc";
-  std::string bytes = good_checkpoint_bytes();
-  const std::uint32_t version = 2;
-  std::memcpy(&bytes[8], &version, 4);
-  // A well-formed file of version 2: its header checksum matches.
-  const std::uint32_t crc = static_cast<std::uint32_t>(
-      crc32_z(0, reinterpret_cast<const Bytef*>(bytes.data()), 28));
-  std::memcpy(&bytes[28], &crc, 4);
-  put(file, bytes);
-  expect_refused(file, {"format version 2", "expected version 1"});
+  for (const std::uint32_t version : {kCheckpointVersion - 1, kCheckpointVersion + 1}) {
+    const fs::path file = scratch_dir() / ("v" + std::to_string(version) + ".pgc");
+    std::string bytes = good_checkpoint_bytes();
+    std::memcpy(&bytes[8], &version, 4);
+    // A well-formed file of that version: its header checksum matches.
+    const std::uint32_t crc = static_cast<std::uint32_t>(
+        crc32_z(0, reinterpret_cast<const Bytef*>(bytes.data()), 28));
+    std::memcpy(&bytes[28], &crc, 4);
+    put(file, bytes);
+    expect_refused(file, {"format version " + std::to_string(version),
+                          "expected version " + std::to_string(kCheckpointVersion)});
+  }
 }
 
 TEST(Checkpoint, AMissingOrForeignFileIsRefused) {

@@ -113,27 +113,36 @@ void expect_particles(vtkPolyData* pd, const World& w, const std::vector<std::in
 
 void expect_contacts(vtkPolyData* pd, const World& w) {
   std::vector<const Contact*> all;
+  std::vector<const ContactDetail*> details;
   std::vector<int> js;
-  for (const Contact& c : w.contacts().items) all.push_back(&c), js.push_back(w.info().id[c.j]);
-  for (const Contact& c : w.wall_contacts().items) all.push_back(&c), js.push_back(-1 - c.j);
+  for (const ContactList* list : {&w.contacts(), &w.wall_contacts()}) {
+    ASSERT_TRUE(list->has_details());
+    for (std::size_t k = 0; k < list->items.size(); ++k) {
+      const Contact& c = list->items[k];
+      all.push_back(&c);
+      details.push_back(&list->details[k]);
+      js.push_back(list == &w.contacts() ? w.info().id[c.j] : -1 - c.j);
+    }
+  }
   ASSERT_EQ(pd->GetNumberOfCells(), static_cast<vtkIdType>(all.size()));
   ASSERT_EQ(pd->GetNumberOfLines(), static_cast<vtkIdType>(all.size()));
   for (std::size_t k = 0; k < all.size(); ++k) {
     const Contact& c = *all[k];
+    const ContactDetail& d = *details[k];
     int count = 0;
-    EXPECT_EQ(cell_point(pd, k, 0, &count), c.s1);
-    EXPECT_EQ(cell_point(pd, k, 1, &count), c.s2);
+    EXPECT_EQ(cell_point(pd, k, 0, &count), d.s1);
+    EXPECT_EQ(cell_point(pd, k, 1, &count), d.s2);
     EXPECT_EQ(count, 2);
     EXPECT_EQ(cell_array(pd, "i")->GetComponent(k, 0), w.info().id[c.i]);
     EXPECT_EQ(cell_array(pd, "j")->GetComponent(k, 0), js[k]);
-    EXPECT_EQ(cell_array(pd, "normal_force")->GetComponent(k, 0), c.normal_force);
-    EXPECT_EQ(cell_array(pd, "cohesive_force")->GetComponent(k, 0), c.cohesive_force);
-    EXPECT_EQ(cell_array(pd, "tangential_force")->GetComponent(k, 0), c.tangential_force);
-    EXPECT_EQ(cell_array(pd, "contact_length")->GetComponent(k, 0), c.contact_length);
-    EXPECT_EQ(cell_array(pd, "overlap_area")->GetComponent(k, 0), c.overlap_area);
-    EXPECT_EQ(cell_array(pd, "sliding")->GetComponent(k, 0), c.sliding ? 1 : 0);
-    EXPECT_EQ(cell_array(pd, "normal")->GetComponent(k, 0), c.normal.x());
-    EXPECT_EQ(cell_array(pd, "normal")->GetComponent(k, 1), c.normal.y());
+    EXPECT_EQ(cell_array(pd, "normal_force")->GetComponent(k, 0), d.normal_force);
+    EXPECT_EQ(cell_array(pd, "cohesive_force")->GetComponent(k, 0), d.cohesive_force);
+    EXPECT_EQ(cell_array(pd, "tangential_force")->GetComponent(k, 0), d.tangential_force);
+    EXPECT_EQ(cell_array(pd, "contact_length")->GetComponent(k, 0), d.contact_length);
+    EXPECT_EQ(cell_array(pd, "overlap_area")->GetComponent(k, 0), d.overlap_area);
+    EXPECT_EQ(cell_array(pd, "sliding")->GetComponent(k, 0), d.sliding ? 1 : 0);
+    EXPECT_EQ(cell_array(pd, "normal")->GetComponent(k, 0), d.normal.x());
+    EXPECT_EQ(cell_array(pd, "normal")->GetComponent(k, 1), d.normal.y());
     EXPECT_EQ(cell_array(pd, "age")->GetComponent(k, 0), w.time() - c.start_time);
   }
   for (const char* name : {"i", "j", "sliding"})
@@ -325,6 +334,27 @@ TEST(VtkSeries, ExtraArraysOfTheWrongSizeOrAReservedNameAreRefused) {
   extras.particle_arrays = {ExtraArray::of("id", ids)};
   EXPECT_THROW(series.write_frame(world, extras), std::invalid_argument);
   EXPECT_EQ(series.frame_count(), 0);  // nothing listed after a refused frame
+}
+
+TEST(VtkSeries, AFrameOfAStepThatRecordedNoContactDetailsIsRefusedAndWritesNothing) {
+  const fs::path dir = scratch_dir();
+  World world = test::make_pile({4, 3, 0.0, 1});
+  world.record_contact_details(false);
+  for (int s = 0; s < 300; ++s) world.step();
+  ASSERT_GT(world.contacts().size(), 0);
+  VtkSeries series = VtkSeries::create(dir);
+  try {
+    series.write_frame(world);
+    FAIL() << "a frame without the contacts' forces and geometry was written";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame output"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(series.frame_count(), 0);
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_NE(entry.path().extension(), ".vtp") << entry.path();
+  world.record_contact_details(true);
+  world.step();
+  EXPECT_EQ(series.write_frame(world), 0);
 }
 
 TEST(VtkSeries, ReadPvdGivesTheListedFramesExactly) {
