@@ -8,7 +8,8 @@
 //
 // For a live World:
 //   measure_crater(grains_view(world.particles()),
-//                  contact_samples(world.contacts(), world.wall_contacts()), geometry);
+//                  contact_samples(world.particles(), world.walls(), world.contacts(),
+//                                  world.wall_contacts()), geometry);
 //
 // Profiles: A over [x_left, x_outlet_left] and B over [x_outlet_right,
 // x_right] from the material in the box (in_box_mask: including the grains

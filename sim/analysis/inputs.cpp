@@ -5,6 +5,7 @@
 
 #include "contacts/contact.h"
 #include "core/particles.h"
+#include "geometry/overlap.h"
 
 namespace polygran::analysis {
 
@@ -36,15 +37,26 @@ GrainsView grains_view(const Particles& particles, bool with_velocity) {
   return g;
 }
 
-std::vector<ContactSample> contact_samples(const ContactList& particle_contacts,
+std::vector<ContactSample> contact_samples(const Particles& particles, const std::vector<Wall>& walls,
+                                           const ContactList& particle_contacts,
                                            const ContactList& wall_contacts) {
   std::vector<ContactSample> out;
   out.reserve(particle_contacts.items.size() + wall_contacts.items.size());
-  auto add = [&](const ContactList& list, bool walls) {
-    const std::vector<ContactDetail>& details = list.required_details("contact analysis");
+  auto add = [&](const ContactList& list, bool with_walls) {
     for (std::size_t k = 0; k < list.items.size(); ++k) {
       const Contact& c = list.items[k];
-      out.push_back({c.i, walls ? -1 - c.j : c.j, details[k].contact_length, details[k].overlap_area});
+      const int j = with_walls ? -1 - c.j : c.j;
+      if (list.has_details()) {
+        out.push_back({c.i, j, list.details[k].contact_length, list.details[k].overlap_area});
+        continue;
+      }
+      const Overlap g = overlap(particles.view(c.i),
+                               with_walls ? walls.at(c.j).view() : particles.view(c.j));
+      if (g.status != OverlapStatus::overlapping)
+        throw std::logic_error("contact_samples: contact (" + std::to_string(c.i) + ", " +
+                               std::to_string(c.j) + ") no longer overlaps; expected the "
+                               "positions of the force evaluation that found it");
+      out.push_back({c.i, j, g.contact_length, g.overlap_area});
     }
   };
   add(particle_contacts, false);

@@ -21,6 +21,7 @@
 
 namespace polygran {
 struct Particles;
+struct Wall;
 struct ContactList;
 }  // namespace polygran
 
@@ -129,9 +130,15 @@ double mean_diameter(const GrainsView& grains);
 // A view of a Particles' arrays (valid while `particles` is not resized).
 GrainsView grains_view(const Particles& particles, bool with_velocity = true);
 
-// The contacts of a World: the particle-particle list (j = particle index)
-// followed by the particle-wall list (j = wall index, encoded as -1 - wall).
-std::vector<ContactSample> contact_samples(const ContactList& particle_contacts,
+// The contacts of a World's last force evaluation: the particle-particle
+// list (j = particle index) followed by the particle-wall list (j = wall
+// index, encoded as -1 - wall), with their contact lengths and overlap areas.
+// Those are the details the step recorded, or, for a state saved between
+// frames (a checkpoint of a running or interrupted run records none), the
+// geometry recomputed by overlap() from the same corners: the same function
+// of the same numbers, so the same bits.
+std::vector<ContactSample> contact_samples(const Particles& particles, const std::vector<Wall>& walls,
+                                           const ContactList& particle_contacts,
                                            const ContactList& wall_contacts);
 
 // The particle-particle pairs of a contact list (first < second), sorted and

@@ -340,7 +340,7 @@ void World::balance_shares(int nt) {
 }
 
 // Contacts where each particle is the j side, in contact order (counting
-// sort), from the j of each contact in a compact copy (the records are 56
+// sort), from the j of each contact in a compact copy (the records are 64
 // bytes).
 void World::index_incoming() {
   const int n = particles_.size();

@@ -58,7 +58,8 @@ class World {
   // Whether the force evaluations record each contact's details (geometry,
   // force split) besides what the dynamics needs. On by default; a run turns
   // them on only for the steps it writes or analyses: recording every step
-  // costs 9% of a step in memory traffic. The dynamics does not depend on it.
+  // costs 7-15% of a step in memory traffic. The dynamics does not depend on
+  // it.
   void record_contact_details(bool on) { record_details_ = on; }
   bool records_contact_details() const { return record_details_; }
 

@@ -78,8 +78,8 @@ void put_contacts(Out& out, const ContactList& list) {
   }
   out.array(list.first);
   out.array(list.count);
-  // The details are saved when the step had them (a checkpoint written with
-  // a frame), so that the analysis of a finished run reads them back.
+  // The details are saved when the step had them (the checkpoint at the end
+  // of a run, written with its last frame), so the saved state is the state.
   const bool details = !list.items.empty() && list.has_details();
   out.pod(static_cast<std::uint8_t>(details ? 1 : 0));
   if (!details) return;

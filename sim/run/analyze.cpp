@@ -54,28 +54,14 @@ analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::Outf
   return analysis::measure_outflow(after, clog);
 }
 
-// The contacts' lengths and areas the analysis measures are saved with a
-// frame or at the end of a run, not in a checkpoint written between frames.
-void require_contact_details(const Run& run) {
-  const World& w = run.world();
-  if (w.contacts().has_details() && w.wall_contacts().has_details()) return;
-  const std::string dir = run.run_dir().string();
-  throw std::runtime_error(dir + ": the run was saved at t = " + std::to_string(w.time()) +
-                           " s (step " + std::to_string(w.step_count()) +
-                           ") between two frames, without the contacts' lengths and areas; "
-                           "expected a finished run: continue it with 'polygran resume " + dir +
-                           "', or analyse one of its frames with 'polygran analyze " + dir +
-                           " --frame K'");
-}
-
 }  // namespace
 
 analysis::CraterMeasurements measure_run_crater(const Run& run) {
-  require_contact_details(run);
   const World& w = run.world();
-  return analysis::measure_crater(analysis::grains_view(w.particles()),
-                                  analysis::contact_samples(w.contacts(), w.wall_contacts()),
-                                  run.crater()->geometry);
+  return analysis::measure_crater(
+      analysis::grains_view(w.particles()),
+      analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
+      run.crater()->geometry);
 }
 
 analysis::MetricList analyze_frame(const Run& run, int frame) {
@@ -98,7 +84,6 @@ analysis::MetricList analyze_frame(const Run& run, int frame) {
 }
 
 analysis::MetricList analyze_run(const Run& run) {
-  require_contact_details(run);
   const World& w = run.world();
   const std::string dir = run.run_dir().string();
   analysis::MetricList metrics;
@@ -131,7 +116,7 @@ analysis::MetricList analyze_run(const Run& run) {
   }
   // A pile or a free scene: the contact statistics of the whole system.
   const std::vector<analysis::ContactSample> samples =
-      analysis::contact_samples(w.contacts(), w.wall_contacts());
+      analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts());
   const double d = analysis::mean_diameter(analysis::grains_view(w.particles()));
   const analysis::ContactStatistics stats = analysis::contact_statistics(samples, d);
   add_run_metrics(metrics, run);

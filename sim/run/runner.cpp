@@ -207,7 +207,8 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
     std::vector<std::int32_t> regions;
     if (crater_ && config_.text("run.scene") == "crater") {
       const analysis::CraterMeasurements m = analysis::measure_crater(
-          analysis::grains_view(w.particles()), analysis::contact_samples(w.contacts(), w.wall_contacts()),
+          analysis::grains_view(w.particles()),
+          analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
           crater_->geometry);
       regions.assign(m.labels.begin(), m.labels.end());
       extras.particle_arrays.push_back(ExtraArray::of("region", regions));

@@ -8,6 +8,7 @@
 #include "analysis/histogram.h"
 #include "analysis/profile.h"
 #include "contacts/contact.h"
+#include "core/particles.h"
 
 namespace polygran::analysis {
 namespace {
@@ -122,7 +123,8 @@ TEST(ContactSamples, WorldListsAreMergedWithTheWallEncoding) {
   c.j = 0;  // wall 0
   pw.items.push_back(c);
   pw.details.push_back(d);
-  const std::vector<ContactSample> s = contact_samples(pp, pw);
+  // Lists with recorded details need no particles or walls.
+  const std::vector<ContactSample> s = contact_samples(Particles(), {}, pp, pw);
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[0].j, 2);
   EXPECT_FALSE(s[0].with_wall());

@@ -7,6 +7,7 @@
 #include "analysis/crater.h"
 #include "core/world.h"
 #include "geometry/polygon.h"
+#include "scenes/filling.h"
 
 namespace polygran::analysis {
 namespace {
@@ -38,7 +39,7 @@ TEST(WorldAdapters, LiveWorldIsMeasuredThroughTheAdapters) {
   ASSERT_EQ(grains.size(), 3);
   EXPECT_NEAR(mean_diameter(grains), 0.002, 1e-15);
   const std::vector<ContactSample> contacts =
-      contact_samples(world.contacts(), world.wall_contacts());
+      contact_samples(world.particles(), world.walls(), world.contacts(), world.wall_contacts());
   ASSERT_GE(contacts.size(), 3u);  // the pair and the two grains on the floor
   int walls = 0;
   for (const ContactSample& c : contacts) {
@@ -63,6 +64,48 @@ TEST(WorldAdapters, LiveWorldIsMeasuredThroughTheAdapters) {
   // above the floor, its corners 1 mm from the centre, every 24 degrees).
   EXPECT_NEAR(m.profile_A.bin_width, 0.001, 1e-15);
   EXPECT_NEAR(m.profile_A.height(1), 0.00099 + 0.001, 2e-5);
+}
+
+// A state saved between frames has no recorded details (a checkpoint of a
+// running or interrupted run): its lengths and areas are recomputed from the
+// corners, and must be the bits the step recorded.
+TEST(WorldAdapters, ContactsOfAStepWithoutDetailsMeasureAsTheRecordedOnes) {
+  auto pile = [] {
+    World w;
+    w.add_wall("floor", rectangle(-1e-3, -1e-3, 13e-3, 0.0));
+    w.add_wall("left", rectangle(-1e-3, 0.0, 0.0, 20e-3));
+    w.add_wall("right", rectangle(12e-3, 0.0, 13e-3, 20e-3));
+    ParticleSpec spec;
+    spec.polydispersity = 0.25;
+    SceneRng rng(11);
+    fill_rows(w, spec, FillRegion{0.0, 12e-3, 0.0, 4, 2}, rng);
+    return w;
+  };
+  World recorded = pile(), bare = pile();
+  bare.record_contact_details(false);
+  for (int k = 0; k < 40000; ++k) {  // 0.08 s: the rows have landed
+    recorded.step();
+    bare.step();
+  }
+  ASSERT_GT(bare.contacts().size(), 20);
+  ASSERT_GT(bare.wall_contacts().size(), 5);
+  ASSERT_FALSE(bare.contacts().has_details());
+  ASSERT_FALSE(bare.wall_contacts().has_details());
+  const std::vector<ContactSample> a = contact_samples(
+      recorded.particles(), recorded.walls(), recorded.contacts(), recorded.wall_contacts());
+  const std::vector<ContactSample> b =
+      contact_samples(bare.particles(), bare.walls(), bare.contacts(), bare.wall_contacts());
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 40u);
+  int with_walls = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].i, b[k].i);
+    EXPECT_EQ(a[k].j, b[k].j);
+    EXPECT_EQ(a[k].contact_length, b[k].contact_length) << k;
+    EXPECT_EQ(a[k].overlap_area, b[k].overlap_area) << k;
+    with_walls += b[k].with_wall();
+  }
+  EXPECT_GT(with_walls, 5);
 }
 
 }  // namespace

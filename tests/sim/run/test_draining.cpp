@@ -92,46 +92,38 @@ TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
   std::filesystem::remove_all(dir);
 }
 
-// A finished run's analysis, read back from its last checkpoint, equals the
-// live one (the checkpoint of the last step carries the contacts' details);
-// a run saved between frames has none and is refused with a way forward.
-TEST(FrameAnalysis, AFinishedRunAnalysesFromItsCheckpointARunSavedBetweenFramesIsRefused) {
+// A run's analysis from its checkpoint equals that of the live state it was
+// saved from: between frames (a running or interrupted run, whose checkpoint
+// carries no contact details) and at the end (whose checkpoint carries them).
+TEST(FrameAnalysis, ARunAnalysesFromItsCheckpointAsFromItsLiveState) {
   const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
   const auto dir = std::filesystem::temp_directory_path() / ("polygran_saved_analysis_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
-  std::int64_t saved_step = 0;
+  auto expect_same = [](const analysis::MetricList& a, const analysis::MetricList& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].name, b[k].name);
+      EXPECT_EQ(a[k].value, b[k].value) << a[k].name;
+    }
+    EXPECT_GT(a.size(), 30u);
+  };
   {
     polygran::Run run = polygran::Run::start(c, dir);
     run.world().record_contact_details(false);  // as advance() does between frames
-    while (run.world().wall_contacts().size() == 0 && run.world().step_count() < 100000)
+    while (run.world().wall_contacts().size() < 10 && run.world().step_count() < 100000)
       run.world().step();
-    ASSERT_GT(run.world().wall_contacts().size(), 0);
-    saved_step = run.world().step_count();
+    ASSERT_GE(run.world().wall_contacts().size(), 10);
     run.write_checkpoint();
-  }
-  {
     const polygran::Run saved = polygran::Run::resume(dir);
-    try {
-      analyze_run(saved);
-      ADD_FAILURE() << "a run saved between frames was analysed";
-    } catch (const std::runtime_error& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find(dir.string()), std::string::npos) << m;
-      EXPECT_NE(m.find("step " + std::to_string(saved_step) + ")"), std::string::npos) << m;
-      EXPECT_NE(m.find("between two frames"), std::string::npos) << m;
-      EXPECT_NE(m.find("polygran resume"), std::string::npos) << m;
-    }
+    ASSERT_FALSE(saved.world().wall_contacts().has_details());
+    expect_same(analyze_run(run), analyze_run(saved));
   }
   polygran::Run resumed = polygran::Run::resume(dir);
   ASSERT_EQ(resumed.advance(), polygran::Run::Stop::finished);
   const analysis::MetricList live = analyze_run(resumed);
-  const analysis::MetricList again = analyze_run(polygran::Run::resume(dir));
-  ASSERT_EQ(live.size(), again.size());
-  for (std::size_t k = 0; k < live.size(); ++k) {
-    EXPECT_EQ(live[k].name, again[k].name);
-    EXPECT_EQ(live[k].value, again[k].value) << live[k].name;
-  }
-  EXPECT_GT(live.size(), 30u);
+  const polygran::Run finished = polygran::Run::resume(dir);
+  ASSERT_TRUE(finished.world().wall_contacts().has_details());
+  expect_same(live, analyze_run(finished));
   std::filesystem::remove_all(dir);
 }
 
