@@ -134,7 +134,7 @@ GrainsView grains_view(const Particles& particles, bool with_velocity = true);
 // list (j = particle index) followed by the particle-wall list (j = wall
 // index, encoded as -1 - wall), with their contact lengths and overlap areas.
 // Those are the details the step recorded, or, for a state saved between
-// frames (a checkpoint of a running or interrupted run records none), the
+// frames (a checkpoint written while a run goes on usually has none), the
 // geometry recomputed by overlap() from the same corners: the same function
 // of the same numbers, so the same bits.
 std::vector<ContactSample> contact_samples(const Particles& particles, const std::vector<Wall>& walls,

@@ -15,10 +15,9 @@ namespace polygran {
 
 struct Contact {
   // What a step reads back: the accumulation of forces, and next step the
-  // pair's history: 64 bytes (Vec2 is 16-byte aligned), one cache line. The
-  // details below are kept apart because only the steps that are written or
-  // analysed need them, and every other step would stream them through
-  // memory for nothing.
+  // pair's history: 64 bytes (Vec2 is 16-byte aligned). The details below
+  // are kept apart because only the steps that are written or analysed need
+  // them, and every other step would stream them through memory for nothing.
   int i = 0;  // particle index
   int j = 0;  // particle index (j > i), or wall index for a wall contact
   Vec2 contact_point = Vec2::Zero();  // where the forces act
@@ -27,7 +26,7 @@ struct Contact {
   double start_time = 0.0;        // s, when this pair came into contact
 };
 
-static_assert(sizeof(Contact) == 64, "a contact record is one cache line");
+static_assert(sizeof(Contact) == 64, "a contact record holds only what a step reads back");
 
 // The geometry and the force split of one contact, for output and analysis.
 struct ContactDetail {

@@ -250,7 +250,8 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
 // its thread's list. gather_begin (one thread) places each thread's share and
 // sizes the list: on one thread by taking the thread's list (a swap, nothing
 // copied); on several, the joined list's buffer is the one of two steps ago,
-// about as long, so resizing constructs few records. gather_share (every
+// about as long, so resizing constructs few records (few details too, unless
+// the steps before recorded none). gather_share (every
 // thread, for its own particles) copies its contacts to their place and
 // shifts their index by the share's offset, so each thread's contacts stay in
 // the cache of the core that found them and will read them as history next
@@ -278,7 +279,8 @@ void World::gather_share(ContactList& list, Part part, int t, int begin, int end
   const std::size_t offset = s.offset[part];
   if (scratch_.size() > 1) {
     std::copy(s.list[part].begin(), s.list[part].end(), list.items.begin() + offset);
-    std::copy(s.details[part].begin(), s.details[part].end(), list.details.begin() + offset);
+    if (!s.details[part].empty())
+      std::copy(s.details[part].begin(), s.details[part].end(), list.details.begin() + offset);
     if (part == kPairs) std::copy(s.pair_j.begin(), s.pair_j.end(), pair_j_.begin() + offset);
   }
   if (offset > 0)

@@ -163,16 +163,18 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
   // The experiment ends itself at run.max_time (at its next look); the
   // guard only bounds a protocol that would not.
   const double hard_stop = max_time + config_.real("protocol.check_interval") + 2.0 * dt;
+  auto frame_due = [&](double t) { return t >= next_frame_time_ - 0.5 * dt; };
   while (!experiment_->done() && w.time() < hard_stop) {
-    // The contacts' details only for the steps that are written or analysed:
-    // a frame's, and those after which the experiment looks and may end.
+    // The contacts' details only for the steps that are written: a frame's,
+    // and those after which the experiment looks and may end, or the guard
+    // stops the run (the final frame). World::step advances its clock by
+    // time() + dt, the same sum as `next`.
     const double next = w.time() + dt;
-    w.record_contact_details(next >= next_frame_time_ - 0.5 * dt || experiment_->looks_at(next) ||
-                             next >= hard_stop);
+    w.record_contact_details(frame_due(next) || experiment_->looks_at(next) || next >= hard_stop);
     w.step();
     experiment_->after_step(w);
     if (experiment_->done()) break;  // the last frame, with the regions, is written below
-    if (w.time() >= next_frame_time_ - 0.5 * dt) write_frame();
+    if (frame_due(w.time())) write_frame();
     if (interrupt_requested()) {  // the flag stays set: a sweep's other runs stop too
       write_checkpoint();
       return Stop::interrupted;

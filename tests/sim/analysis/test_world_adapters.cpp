@@ -67,7 +67,7 @@ TEST(WorldAdapters, LiveWorldIsMeasuredThroughTheAdapters) {
 }
 
 // A state saved between frames has no recorded details (a checkpoint of a
-// running or interrupted run): its lengths and areas are recomputed from the
+// interrupted run): its lengths and areas are recomputed from the
 // corners, and must be the bits the step recorded.
 TEST(WorldAdapters, ContactsOfAStepWithoutDetailsMeasureAsTheRecordedOnes) {
   auto pile = [] {

@@ -336,5 +336,44 @@ TEST(Checkpoint, AChecksumValidButInconsistentFileIsRefused) {
   expect_refused(file, {"inconsistent contents", "wall contacts 0"});
 }
 
+// The contact details are the last part of each contact list: a flag, then
+// the details when it is 1. A flag that is neither, or a flag of 1 over
+// details that are not there, is refused even when the checksums match.
+TEST(Checkpoint, AChecksumValidFileWithBadContactDetailsIsRefused) {
+  const fs::path file = scratch_dir() / "details.pgc";
+  World w = test::make_pile({4, 3, 0.0, 1});
+  for (int s = 0; s < 300; ++s) w.step();
+  ASSERT_GT(w.wall_contacts().size(), 0);
+  ASSERT_TRUE(w.wall_contacts().has_details());
+  auto reseal = [](std::string& bytes) {
+    const auto crc = [](const char* data, std::size_t n) {
+      return static_cast<std::uint32_t>(crc32_z(0, reinterpret_cast<const Bytef*>(data), n));
+    };
+    const std::uint32_t payload = crc(bytes.data() + 32, bytes.size() - 32);
+    std::memcpy(&bytes[24], &payload, 4);
+    const std::uint32_t header = crc(bytes.data(), 28);
+    std::memcpy(&bytes[28], &header, 4);
+  };
+  const std::size_t walls = w.wall_contacts().items.size();
+  // With details: the wall list's flag sits before its details, which end at "RUNS".
+  Checkpoint c = make_checkpoint(w);
+  std::string bytes = serialize_checkpoint(c);
+  std::size_t flag = bytes.rfind("RUNS") - walls * (2 * 8 + 3 * 16 + 3 * 8 + 1) - 1;
+  ASSERT_EQ(bytes[flag], 1);
+  bytes[flag] = 2;
+  reseal(bytes);
+  put(file, bytes);
+  expect_refused(file, {"contact details flag 2", "expected 0 or 1"});
+  // Without details: the flag is the byte before "RUNS"; claiming details reads past the payload.
+  c.wall_contacts.details.clear();
+  bytes = serialize_checkpoint(c);
+  flag = bytes.rfind("RUNS") - 1;
+  ASSERT_EQ(bytes[flag], 0);
+  bytes[flag] = 1;
+  reseal(bytes);
+  put(file, bytes);
+  expect_refused(file, {"while reading contact details"});
+}
+
 }  // namespace
 }  // namespace polygran

@@ -350,8 +350,8 @@ TEST(VtkSeries, AFrameOfAStepThatRecordedNoContactDetailsIsRefusedAndWritesNothi
     EXPECT_NE(std::string(e.what()).find("frame output"), std::string::npos) << e.what();
   }
   EXPECT_EQ(series.frame_count(), 0);
-  for (const auto& entry : fs::directory_iterator(dir))
-    EXPECT_NE(entry.path().extension(), ".vtp") << entry.path();
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".vtp"), std::string::npos) << entry.path();
   world.record_contact_details(true);
   world.step();
   EXPECT_EQ(series.write_frame(world), 0);

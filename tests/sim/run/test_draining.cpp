@@ -93,7 +93,7 @@ TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
 }
 
 // A run's analysis from its checkpoint equals that of the live state it was
-// saved from: between frames (a running or interrupted run, whose checkpoint
+// saved from: between frames (an interrupted run, whose checkpoint
 // carries no contact details) and at the end (whose checkpoint carries them).
 TEST(FrameAnalysis, ARunAnalysesFromItsCheckpointAsFromItsLiveState) {
   const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
