@@ -99,7 +99,7 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   const bool final_frame = index == count - 1;
   const bool has_checkpoint = fs::exists(run_dir / "checkpoint.pgc");
   if (has_checkpoint && final_frame && (wants(r, "crater") || wants(r, "clogging"))) {
-    const Run run = Run::resume(run_dir);
+    const Run run = Run::open(run_dir);
     if (run.crater() && run.config().text("run.scene") == "crater" && wants(r, "crater")) {
       vis::FrameData with_regions = vis::load_frame(run_dir, index);
       const vis::CraterOverlay overlay = crater_overlay(run, with_regions);

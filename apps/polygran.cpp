@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
     }
 #endif
     if (*analyze) {
-      const Run r = Run::resume(analyze_dir);
+      const Run r = Run::open(analyze_dir);
       if (analyze_frame_index >= 0) {
         if (analyze_frame_index >= r.series().frame_count())
           throw std::runtime_error(analyze_dir + ": frame " + std::to_string(analyze_frame_index) +

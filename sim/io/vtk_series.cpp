@@ -485,16 +485,36 @@ VtkSeries VtkSeries::resume(const fs::path& run_dir, int frames, VtkSeriesOption
     remove_frames_from(run_dir / "frames", 0);
     return series;
   }
+  int listed = 0;
+  series.times_ = series.checked_times(frames, listed);
+  // Drop the superseded frames from the list before deleting their files.
+  if (listed != series.frame_count()) series.write_pvd();
+  remove_frames_from(run_dir / "frames", series.frame_count());
+  return series;
+}
+
+VtkSeries VtkSeries::open(const fs::path& run_dir, VtkSeriesOptions options) {
+  VtkSeries series(run_dir, options);
+  int listed = 0;
+  series.times_ = series.checked_times(-1, listed);
+  series.read_only_ = true;
+  return series;
+}
+
+std::vector<double> VtkSeries::checked_times(int frames, int& listed) const {
+  const fs::path pvd = pvd_path();
+  std::error_code ec;
   const std::vector<PvdEntry> entries = read_pvd(pvd);
   if (entries.size() % 3 != 0)
     throw std::runtime_error("'" + pvd.string() + "': " + std::to_string(entries.size()) +
                              " DataSet entries, expected three per frame");
-  const int listed = static_cast<int>(entries.size() / 3);
+  listed = static_cast<int>(entries.size() / 3);
   if (frames < 0) frames = listed;
   if (listed < frames)
     throw std::runtime_error("'" + pvd.string() + "' lists " + std::to_string(listed) +
                              " frames, expected at least the " + std::to_string(frames) +
                              " frames the checkpoint recorded");
+  std::vector<double> times;
   for (int k = 0; k < frames; ++k) {
     for (int part = 0; part < 3; ++part) {
       const PvdEntry& e = entries[3 * k + part];
@@ -504,16 +524,13 @@ VtkSeries VtkSeries::resume(const fs::path& run_dir, int frames, VtkSeriesOption
                                  " is part " + std::to_string(e.part) + " file '" + e.file +
                                  "', expected part " + std::to_string(part) + " file '" +
                                  expected + "' at the time of its frame");
-      if (!fs::exists(run_dir / e.file, ec))
-        throw std::runtime_error("frame file '" + (run_dir / e.file).string() +
+      if (!fs::exists(run_dir_ / e.file, ec))
+        throw std::runtime_error("frame file '" + (run_dir_ / e.file).string() +
                                  "', listed in '" + pvd.string() + "', is missing");
     }
-    series.times_.push_back(entries[3 * k].timestep);
+    times.push_back(entries[3 * k].timestep);
   }
-  // Drop the superseded frames from the list before deleting their files.
-  if (listed != frames) series.write_pvd();
-  remove_frames_from(run_dir / "frames", frames);
-  return series;
+  return times;
 }
 
 void VtkSeries::write_pvd() const {
@@ -532,6 +549,10 @@ void VtkSeries::write_pvd() const {
 }
 
 int VtkSeries::write_frame(const World& world, const FrameExtras& extras) {
+  if (read_only_)
+    throw std::logic_error("'" + pvd_path().string() +
+                           "': this series was opened for reading; expected VtkSeries::create or "
+                           "VtkSeries::resume to write frames");
   const int frame = frame_count();
   vtkSmartPointer<vtkPolyData> parts[3] = {particles_part(world, extras), contacts_part(world),
                                            walls_part(world)};

@@ -95,6 +95,12 @@ class VtkSeries {
   static VtkSeries resume(const std::filesystem::path& run_dir, int frames,
                           VtkSeriesOptions options = {});
 
+  // The series of run_dir as it lies on disk, for reading (analysis and
+  // figures of a finished, interrupted or killed run): every listed frame,
+  // checked as resume() checks them, nothing dropped or deleted. Such a
+  // series refuses write_frame() (std::logic_error).
+  static VtkSeries open(const std::filesystem::path& run_dir, VtkSeriesOptions options = {});
+
   VtkSeries(VtkSeries&&) noexcept;
   VtkSeries& operator=(VtkSeries&&) noexcept;
   ~VtkSeries();
@@ -107,6 +113,7 @@ class VtkSeries {
 
   // Number of frames listed (= the number the next write_frame() returns).
   int frame_count() const { return static_cast<int>(times_.size()); }
+  bool read_only() const { return read_only_; }
   const std::vector<double>& frame_times() const { return times_; }
 
   const std::filesystem::path& run_dir() const { return run_dir_; }
@@ -120,10 +127,15 @@ class VtkSeries {
   struct Writers;
   VtkSeries(std::filesystem::path run_dir, VtkSeriesOptions options);
   void write_pvd() const;
+  // The times of the first `frames` frames listed in series.pvd (-1: all),
+  // each checked to be this class's layout with its files present; `listed`
+  // is the number listed.
+  std::vector<double> checked_times(int frames, int& listed) const;
 
   std::filesystem::path run_dir_;
   VtkSeriesOptions options_;
   std::vector<double> times_;
+  bool read_only_ = false;
   std::unique_ptr<Writers> writers_;
 };
 

@@ -1,6 +1,7 @@
 #include "run/runner.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
@@ -109,7 +110,11 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
   return r;
 }
 
-Run Run::resume(const fs::path& run_dir) {
+Run Run::resume(const fs::path& run_dir) { return load(run_dir, false); }
+
+Run Run::open(const fs::path& run_dir) { return load(run_dir, true); }
+
+Run Run::load(const fs::path& run_dir, bool for_reading) {
   Run r;
   r.run_dir_ = run_dir;
   r.config_ = load_config((run_dir / "config.toml").string());
@@ -126,7 +131,10 @@ Run Run::resume(const fs::path& run_dir) {
     throw CheckpointError((run_dir / "checkpoint.pgc").string() +
                           ": the run state is not what this version writes (" + e.what() + ")");
   }
-  r.series_ = std::make_unique<VtkSeries>(VtkSeries::resume(run_dir, j.at("frames").get<int>(), series_options(r.config_)));
+  const VtkSeriesOptions options = series_options(r.config_);
+  r.series_ = std::make_unique<VtkSeries>(
+      for_reading ? VtkSeries::open(run_dir, options)
+                  : VtkSeries::resume(run_dir, j.at("frames").get<int>(), options));
   return r;
 }
 
@@ -151,6 +159,9 @@ void Run::write_frame() {
 }
 
 Run::Stop Run::advance(const ProgressCallback& progress) {
+  if (series_->read_only())
+    throw std::logic_error(run_dir_.string() + ": this run was opened for reading (Run::open); "
+                           "expected Run::start or Run::resume to advance it");
   using clock = std::chrono::steady_clock;
   install_interrupt_handlers();
   const double checkpoint_every = config_.real("output.checkpoint_interval");

@@ -48,6 +48,10 @@ class Run {
   static Run start(const Config& config, const std::filesystem::path& run_dir);
   // Continues from run_dir/checkpoint.pgc with run_dir/config.toml.
   static Run resume(const std::filesystem::path& run_dir);
+  // The same state, for reading (analyze, render): the series as it lies on
+  // disk, every listed frame kept (resume drops the frames written after the
+  // checkpoint, which a killed run may have). Such a run cannot advance.
+  static Run open(const std::filesystem::path& run_dir);
 
   // Steps until the experiment is done (Stop::finished; a last frame and a
   // checkpoint are written) or SIGINT/SIGTERM arrives (Stop::interrupted,
@@ -67,6 +71,7 @@ class Run {
 
  private:
   Run() = default;
+  static Run load(const std::filesystem::path& run_dir, bool for_reading);
   std::string run_state() const;
   void write_frame();
 

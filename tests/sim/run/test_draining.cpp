@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include "scenes/draining.h"
 
 namespace polygran {
@@ -125,6 +127,44 @@ TEST(FrameAnalysis, ARunAnalysesFromItsCheckpointAsFromItsLiveState) {
   ASSERT_TRUE(finished.world().wall_contacts().has_details());
   expect_same(live, analyze_run(finished));
   std::filesystem::remove_all(dir);
+}
+
+// A killed run has frames written after its last checkpoint. Reading it
+// (analyze, render) must leave them where they are; resuming supersedes them.
+TEST(FrameAnalysis, OpeningAKilledRunForReadingKeepsEveryFrame) {
+  namespace fs = std::filesystem;
+  const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
+  const auto dir = fs::temp_directory_path() / ("polygran_killed_open_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  {
+    polygran::Run run = polygran::Run::start(c, dir);
+    run.write_checkpoint();  // at frame 1; the "kill" comes after the frames below
+    fs::copy_file(dir / "checkpoint.pgc", dir / "early.pgc");
+    ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
+  }
+  fs::rename(dir / "early.pgc", dir / "checkpoint.pgc");
+  auto read = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string pvd = read(dir / "series.pvd");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "frames")) files += e.is_regular_file();
+  ASSERT_GT(files, 3 * 2);
+
+  polygran::Run opened = polygran::Run::open(dir);
+  EXPECT_EQ(opened.series().frame_count(), files / 3);
+  EXPECT_EQ(opened.world().step_count(), 0);
+  analyze_run(opened);
+  EXPECT_THROW(opened.advance(), std::logic_error);
+  EXPECT_EQ(read(dir / "series.pvd"), pvd);
+  int after = 0;
+  for (const auto& e : fs::directory_iterator(dir / "frames")) after += e.is_regular_file();
+  EXPECT_EQ(after, files);
+
+  const polygran::Run resumed = polygran::Run::resume(dir);
+  EXPECT_EQ(resumed.series().frame_count(), 1);  // the later frames are superseded
+  fs::remove_all(dir);
 }
 
 }  // namespace
