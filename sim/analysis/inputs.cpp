@@ -43,10 +43,11 @@ std::vector<ContactSample> contact_samples(const Particles& particles, const std
   std::vector<ContactSample> out;
   out.reserve(particle_contacts.items.size() + wall_contacts.items.size());
   auto add = [&](const ContactList& list, bool with_walls) {
+    const bool recorded = list.has_details();
     for (std::size_t k = 0; k < list.items.size(); ++k) {
       const Contact& c = list.items[k];
       const int j = with_walls ? -1 - c.j : c.j;
-      if (list.has_details()) {
+      if (recorded) {
         out.push_back({c.i, j, list.details[k].contact_length, list.details[k].overlap_area});
         continue;
       }

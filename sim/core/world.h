@@ -61,7 +61,6 @@ class World {
   // costs 7-15% of a step in memory traffic. The dynamics does not depend on
   // it.
   void record_contact_details(bool on) { record_details_ = on; }
-  bool records_contact_details() const { return record_details_; }
 
   // Replaces the whole state, as a checkpoint restores it: particle arrays
   // (world_corners are recomputed), walls, the contacts of the last force

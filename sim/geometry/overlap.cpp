@@ -202,6 +202,12 @@ inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& 
   return widened_cone_window(p, u, direction, c, s);
 }
 
+// The point of the segment from a to a + ab nearest to x.
+inline Vec2 nearest_on_segment(const Vec2& a, const Vec2& ab, const Vec2& x) {
+  const double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return a + t * ab;
+}
+
 // The edges of p that can meet the other polygon o, from o's outline rather
 // than its bounding circle: for the whole-polygon windows of lens_window,
 // where o is much larger than p (a wall, a floor). If p's centre x lies
@@ -212,12 +218,6 @@ inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& 
 // a, cos a = |q - x| / rp, about u. The distance is shortened by a margin
 // far above the rounding of q (so the cone is never too narrow). A particle
 // resting on a floor then tests two or three of its edges, not all of them.
-// The point of the segment from a to a + ab nearest to x.
-inline Vec2 nearest_on_segment(const Vec2& a, const Vec2& ab, const Vec2& x) {
-  const double t = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return a + t * ab;
-}
-
 EdgeWindow facing_window(const PolygonView& p, const PolygonView& o, double rp) {
   const EdgeWindow all{0, p.n, true};
   const Vec2& x = p.centre;
