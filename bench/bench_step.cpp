@@ -7,7 +7,8 @@
 // A pile of 2,000 particles is settled once (0.25 s of simulated time) and
 // cached as a checkpoint in $TMPDIR; larger piles are side-by-side copies of
 // it in one wide box, so every size has the same contacts per particle.
-// BM_BroadPhase times the linked cells alone on the same piles.
+// BM_NeighbourListBuild and BM_BroadPhase time the broad phase alone on the
+// same piles.
 //
 // BM_Checkpoint steps the state saved in a run's checkpoint instead (a
 // settled crater, say), on 1 and 2 threads, when the file is named:
@@ -21,7 +22,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "contacts/linked_cells.h"
+#include "contacts/neighbour_list.h"
 #include "core/world.h"
 #include "geometry/polygon.h"
 #include "io/checkpoint.h"
@@ -89,9 +90,12 @@ World pile(int copies, int threads, double k_coh) {
 }
 
 // Particle-steps per second and the counters both step benchmarks report.
-void report_steps(benchmark::State& state, const World& w, int threads) {
+// `builds`: the neighbour list's builds before the timed steps.
+void report_steps(benchmark::State& state, const World& w, int threads, std::int64_t builds) {
   const int n = w.particles().size();
   state.SetItemsProcessed(state.iterations() * n);
+  state.counters["list_builds_per_step"] =
+      static_cast<double>(w.neighbour_list().builds() - builds) / static_cast<double>(state.iterations());
   state.counters["particles"] = n;
   state.counters["contacts_per_particle"] =
       2.0 * (w.contacts().size()) / n + static_cast<double>(w.wall_contacts().size()) / n;
@@ -103,28 +107,51 @@ void BM_Step(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const double k_coh = static_cast<double>(state.range(2));
   World w = pile(copies, threads, k_coh);
+  w.step();
+  const std::int64_t builds = w.neighbour_list().builds();
   for (auto _ : state) w.step();
-  report_steps(state, w, threads);
+  report_steps(state, w, threads, builds);
   state.counters["k_coh"] = k_coh;
 }
 
-// The broad phase alone: the linked cells rebuilt and every pair with
-// overlapping bounding circles enumerated, as one step does, on 1 or 2
-// threads (the cells sorted by both, the queries split in halves).
+// The broad phase alone, on 1 or 2 threads, in its two costs: a build of the
+// neighbour list (linked cells sorted and scanned, the candidates of every
+// particle sorted by j), which a settled pile needs once in thousands of
+// steps; and what every step does, the check that no particle moved half the
+// skin and the overlapping pairs picked from the candidates.
+void BM_NeighbourListBuild(benchmark::State& state) {
+  const World w = pile(static_cast<int>(state.range(0)), 1, 0.0);
+  const int threads = static_cast<int>(state.range(1));
+  const Particles& p = w.particles();
+  const double fraction = w.settings().neighbour_skin;
+  NeighbourList list;
+  for (auto _ : state) {
+    list.prepare(p.position, p.radius, fraction);
+#pragma omp parallel num_threads(threads)
+    list.build(p.position, p.radius);
+  }
+  state.SetItemsProcessed(state.iterations() * p.size());
+  state.counters["particles"] = p.size();
+  state.counters["threads"] = threads;
+  state.counters["candidates_per_particle"] = static_cast<double>(list.candidates()) / p.size();
+}
+
 void BM_BroadPhase(benchmark::State& state) {
   const World w = pile(static_cast<int>(state.range(0)), 1, 0.0);
   const int threads = static_cast<int>(state.range(1));
   const Particles& p = w.particles();
-  LinkedCells cells;
+  NeighbourList list;
+  list.prepare(p.position, p.radius, w.settings().neighbour_skin);
+  list.build(p.position, p.radius);
   std::int64_t pairs = 0;
   for (auto _ : state) {
-    cells.prepare(p.position, p.radius);
+    if (list.stale(p.position)) state.SkipWithError("the list went stale without a move");
 #pragma omp parallel num_threads(threads) reduction(+ : pairs)
     {
-      cells.fill(p.position, p.radius);
       int begin, end;
       thread_share(p.size(), omp_get_thread_num(), omp_get_num_threads(), begin, end);
-      for (int i = begin; i < end; ++i) cells.for_each_neighbour(i, [&](int) { ++pairs; });
+      for (int i = begin; i < end; ++i)
+        list.for_each_neighbour(i, p.position, p.radius, [&](int) { ++pairs; });
     }
   }
   benchmark::DoNotOptimize(pairs);
@@ -143,9 +170,15 @@ void BM_Checkpoint(benchmark::State& state, const std::string& path) {
   load_checkpoint(path, w);  // keeps the thread count, takes every other setting
   w.record_contact_details(false);
   for (int k = 0; k < 20; ++k) w.step();
+  const std::int64_t builds = w.neighbour_list().builds();
   for (auto _ : state) w.step();
-  report_steps(state, w, s.threads);
+  report_steps(state, w, s.threads, builds);
 }
+
+BENCHMARK(BM_NeighbourListBuild)
+    ->ArgNames({"tiles", "threads"})
+    ->ArgsProduct({{1, 4, 16, 64}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_BroadPhase)
     ->ArgNames({"tiles", "threads"})

@@ -3,6 +3,7 @@ add_library(polygran_sim STATIC
   geometry/polygon.cpp
   geometry/overlap.cpp
   contacts/linked_cells.cpp
+  contacts/neighbour_list.cpp
   forces/contact_force.cpp
   core/world.cpp
   core/state_hash.cpp

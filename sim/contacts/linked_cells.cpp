@@ -9,12 +9,14 @@
 
 namespace polygran {
 
-void LinkedCells::build(const std::vector<Vec2>& position, const std::vector<double>& radius) {
-  prepare(position, radius);
+void LinkedCells::build(const std::vector<Vec2>& position, const std::vector<double>& radius,
+                        double skin) {
+  prepare(position, radius, skin);
   fill(position, radius);
 }
 
-void LinkedCells::prepare(const std::vector<Vec2>& position, const std::vector<double>& radius) {
+void LinkedCells::prepare(const std::vector<Vec2>& position, const std::vector<double>& radius,
+                          double skin) {
   const int n = static_cast<int>(position.size());
   double max_radius = 0.0;
   for (double r : radius) max_radius = std::max(max_radius, r);
@@ -24,7 +26,8 @@ void LinkedCells::prepare(const std::vector<Vec2>& position, const std::vector<d
     hi = hi.cwiseMax(x);
   }
   if (n == 0) lo = hi = Vec2::Zero();
-  cell_size_ = n > 0 ? 2.0 * max_radius : 1.0;
+  skin_ = skin;
+  cell_size_ = n > 0 ? 2.0 * max_radius + skin : 1.0;
   origin_ = lo;
   nx_ = static_cast<int>((hi.x() - lo.x()) / cell_size_) + 1;
   ny_ = static_cast<int>((hi.y() - lo.y()) / cell_size_) + 1;

@@ -1,8 +1,10 @@
-// Linked cells on bounding circles: the broad phase.
+// Linked cells on bounding circles: how the broad phase (neighbour_list.h)
+// finds its candidates.
 //
-// Cells are squares of side at least the largest bounding diameter, so two
-// particles whose bounding circles overlap sit in the same or in neighbouring
-// cells. Building is a counting sort, O(N); a query visits 3 x 3 cells.
+// Cells are squares of side at least the largest bounding diameter plus a
+// skin, so two particles whose bounding circles come closer than the skin sit
+// in the same or in neighbouring cells. Building is a counting sort, O(N); a
+// query visits 3 x 3 cells.
 #pragma once
 
 #include <algorithm>
@@ -24,14 +26,16 @@ inline void thread_share(int n, int t, int nt, int& begin, int& end) {
 class LinkedCells {
  public:
   // Sorts the particles into cells covering their bounding box, of side the
-  // largest bounding diameter, and keeps a copy of the positions and radii in
-  // cell order, so that a query reads its neighbours from contiguous memory:
-  // prepare() then fill().
-  void build(const std::vector<Vec2>& position, const std::vector<double>& radius);
+  // largest bounding diameter plus `skin` (m), and keeps a copy of the
+  // positions and radii in cell order, so that a query reads its neighbours
+  // from contiguous memory: prepare() then fill().
+  void build(const std::vector<Vec2>& position, const std::vector<double>& radius,
+             double skin = 0.0);
 
   // Sizes the grid to the particles' bounding box (one thread). Throws if the
   // grid would be far larger than the particle count (particles flown apart).
-  void prepare(const std::vector<Vec2>& position, const std::vector<double>& radius);
+  void prepare(const std::vector<Vec2>& position, const std::vector<double>& radius,
+               double skin = 0.0);
 
   // The counting sort into the grid of the last prepare(), with the same
   // positions and radii. Called by one thread, or by every thread of an
@@ -41,9 +45,9 @@ class LinkedCells {
   // of the region).
   void fill(const std::vector<Vec2>& position, const std::vector<double>& radius);
 
-  // Calls f(j) for every particle j > i whose bounding circle overlaps i's,
-  // in a fixed order (cells row by row, then particle index), as of the last
-  // build.
+  // Calls f(j) for every particle j > i whose bounding circle comes closer to
+  // i's than the skin (overlaps it, for no skin), in a fixed order (cells row
+  // by row, then particle index), as of the last build.
   template <class F>
   void for_each_neighbour(int i, F&& f) const {
     const Vec2 x = cell_position_[slot_[i]];
@@ -57,7 +61,7 @@ class LinkedCells {
       for (int k = cell_start_[c0]; k < cell_start_[c1 + 1]; ++k) {
         const int j = cell_items_[k];
         if (j <= i) continue;
-        const double reach = ri + cell_radius_[k];
+        const double reach = ri + cell_radius_[k] + skin_;
         if ((cell_position_[k] - x).squaredNorm() < reach * reach) f(j);
       }
     }
@@ -71,6 +75,7 @@ class LinkedCells {
 
   Vec2 origin_ = Vec2::Zero();
   double cell_size_ = 1.0;
+  double skin_ = 0.0;  // m
   int nx_ = 0, ny_ = 0;
   std::vector<int> cell_start_;  // size nx*ny + 1
   std::vector<int> cell_items_;  // particle indices, sorted by cell then index

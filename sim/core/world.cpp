@@ -66,6 +66,7 @@ int World::add_particle(const std::vector<Vec2>& corners, double density, const 
                                             p.corner_count.back()));
   info_.id.push_back(index);
   info_.layer.push_back(layer);
+  neighbours_.invalidate();
   forces_valid_ = false;
   return index;
 }
@@ -105,6 +106,7 @@ void World::restore(Particles particles, ParticleInfo info, std::vector<Wall> wa
   derive_angle_steps(particles_, walls_);
   particles_.world_corners.resize(particles_.body_corners.size());
   place_corners(particles_, 0, particles_.size());
+  neighbours_.invalidate();
   forces_valid_ = true;
 }
 
@@ -199,7 +201,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
     const std::size_t pairs_before = pairs.size(), walls_before = on_walls.size();
     const PolygonView vi = p.view(i);
     const BodyMotion mi = motion(i);
-    cells_.for_each_neighbour(i, [&](int j) {
+    neighbours_.for_each_neighbour(i, p.position, p.radius, [&](int j) {
       const Overlap g = overlap(vi, p.view(j));
       if (g.status == OverlapStatus::separate) return;
       if (g.status == OverlapStatus::contained) {
@@ -376,7 +378,8 @@ void World::compute_forces() {
   initial_evaluation_ = step_ == 0 && !forces_valid_;
   std::swap(previous_contacts_, contacts_);
   std::swap(previous_wall_contacts_, wall_contacts_);
-  cells_.prepare(particles_.position, particles_.radius);
+  const bool rebuild = neighbours_.stale(particles_.position);
+  if (rebuild) neighbours_.prepare(particles_.position, particles_.radius, settings_.neighbour_skin);
   for (ContactList* list : {&contacts_, &wall_contacts_}) {
     list->first.resize(n);
     list->count.resize(n);
@@ -389,7 +392,7 @@ void World::compute_forces() {
   {
     const int t = omp_get_thread_num();
     const int begin = pair_share_[t], end = pair_share_[t + 1];
-    cells_.fill(particles_.position, particles_.radius);
+    if (rebuild) neighbours_.build(particles_.position, particles_.radius);
     ThreadScratch& s = scratch_[t];
     for (const Part part : {kPairs, kWalls}) {
       s.list[part].clear();

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "contacts/contact.h"
-#include "contacts/linked_cells.h"
+#include "contacts/neighbour_list.h"
 #include "core/particles.h"
 #include "forces/contact_force.h"
 
@@ -30,6 +30,10 @@ struct WorldSettings {
   BlowUpLimits limits;
   int threads = 0;                     // OpenMP threads; 0: the OpenMP default
   int min_particles_per_thread = 256;  // fewer threads for small systems
+  // The broad phase's skin, as a fraction of the largest bounding radius
+  // (contacts/neighbour_list.h). It sets how often the neighbour list is
+  // built, nothing else: the trajectories are the same for any skin.
+  double neighbour_skin = 0.2;
   // A World refuses to hold more particles: a guard against a scene size
   // typed wrong (run.max_particles), which would otherwise allocate until the
   // memory runs out (about 1 kB per 15-gon).
@@ -88,6 +92,7 @@ class World {
   ParticleInfo& info() { return info_; }
   const std::vector<Wall>& walls() const { return walls_; }
   const ContactList& contacts() const { return contacts_; }
+  const NeighbourList& neighbour_list() const { return neighbours_; }
   const ContactList& wall_contacts() const { return wall_contacts_; }
   ContactList& contacts() { return contacts_; }
   ContactList& wall_contacts() { return wall_contacts_; }
@@ -131,7 +136,7 @@ class World {
   std::vector<Wall> walls_;
   ContactList contacts_, wall_contacts_;
   ContactList previous_contacts_, previous_wall_contacts_;
-  LinkedCells cells_;
+  NeighbourList neighbours_;
   std::vector<ThreadScratch> scratch_;
   std::vector<int> incoming_first_, incoming_;  // contacts where p is the j side
   std::vector<int> pair_j_;  // the j of each contact of contacts_, in order

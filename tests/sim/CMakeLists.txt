@@ -1,4 +1,5 @@
 add_subdirectory(geometry)
+add_subdirectory(contacts)
 add_subdirectory(forces)
 add_subdirectory(analysis)
 add_subdirectory(io)

@@ -1,14 +1,9 @@
 // Many-particle laws: a pile at rest stays at rest, the result does not
-// depend on the number of threads, blow-ups are reported, and the broad
-// phase misses no pair and sorts the same cells on any number of threads.
+// depend on the number of threads or on the broad phase's skin, and blow-ups
+// are reported.
 #include <gtest/gtest.h>
 
-#include <omp.h>
-
-#include <random>
-
 #include "../../support/test_scenes.h"
-#include "contacts/linked_cells.h"
 #include "core/state_hash.h"
 #include "core/world.h"
 #include "geometry/overlap.h"
@@ -97,6 +92,38 @@ TEST(Determinism, StateHashIsTheSameForOneAndTwoThreadsAndAcrossRuns) {
   EXPECT_EQ(one, run(3));  // an uneven split of the particles
 }
 
+// The neighbour list's skin sets how often the list is built and nothing
+// else: the same pairs reach the contact routine in the same order, so a pile
+// falling, landing and settling ends in the same state, bit for bit, with a
+// list built on every step (skin 0), with the default skin and with a skin of
+// a whole radius, on one thread and on two.
+class NeighbourSkin : public ::testing::TestWithParam<int> {};
+
+TEST_P(NeighbourSkin, LeavesTheTrajectoryUnchanged) {
+  const int threads = GetParam();
+  auto run = [&](double skin, std::int64_t& builds) {
+    World w = small_pile(4, threads, 1e5);
+    w.settings().neighbour_skin = skin;
+    for (int k = 0; k < 6000; ++k) w.step();  // the rows land from step 2000 on
+    EXPECT_GT(w.contacts().size() + w.wall_contacts().size(), 0);
+    builds = w.neighbour_list().builds();
+    return state_hash(w);
+  };
+  std::int64_t every = 0, some = 0, few = 0;
+  const std::uint64_t none = run(0.0, every);
+  EXPECT_EQ(run(0.2, some), none);
+  EXPECT_EQ(run(1.0, few), none);
+  EXPECT_EQ(every, 6001) << "a skin of 0 builds the list for every force evaluation";
+  EXPECT_LT(some, every / 4);
+  EXPECT_LT(few, some);
+  EXPECT_GE(few, 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, NeighbourSkin, ::testing::Values(1, 2),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::to_string(p.param) + "_threads";
+                         });
+
 // A run records the contacts' details (geometry, force split) only on the
 // steps it writes; the steps in between must evolve exactly as if they had
 // recorded them too, and the details of a recording step must be the same.
@@ -178,81 +205,6 @@ TEST(BlowUp, TooLargeATimeStepStopsWithAMessageNamingStepParticleAndCause) {
     EXPECT_NE(m.find("time step"), std::string::npos) << m;
   }
 }
-
-TEST(LinkedCells, FindEveryPairOfOverlappingBoundingCircles) {
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const int n = 2000;
-  std::vector<Vec2> x(n);
-  std::vector<double> r(n);
-  for (int k = 0; k < n; ++k) {
-    x[k] = Vec2(0.05 * u(rng), 0.03 * u(rng));
-    r[k] = 0.5e-3 * (0.75 + 0.5 * u(rng));
-  }
-  LinkedCells cells;
-  cells.build(x, r);
-  long found = 0, expected = 0;
-  for (int i = 0; i < n; ++i) {
-    std::vector<int> near;
-    cells.for_each_neighbour(i, [&](int j) { near.push_back(j); });
-    found += static_cast<long>(near.size());
-    for (int j = i + 1; j < n; ++j) {
-      const bool overlap = (x[i] - x[j]).norm() < r[i] + r[j];
-      expected += overlap;
-      if (overlap) {
-        EXPECT_NE(std::find(near.begin(), near.end(), j), near.end()) << i << " " << j;
-      }
-    }
-  }
-  EXPECT_EQ(found, expected);
-  EXPECT_GT(expected, 100);
-}
-
-// Filled by several threads of a parallel region, the cells are those one
-// thread builds: every particle's neighbours, in the same order.
-class LinkedCellsThreads : public ::testing::TestWithParam<int> {};
-
-TEST_P(LinkedCellsThreads, FillingInParallelGivesTheCellsOfOneThread) {
-  const int threads = GetParam();
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const int n = 3001;  // not a multiple of any thread count
-  std::vector<Vec2> x(n);
-  std::vector<double> r(n);
-  for (int k = 0; k < n; ++k) {
-    x[k] = Vec2(0.06 * u(rng), 0.02 * u(rng));
-    r[k] = 0.5e-3 * (0.75 + 0.5 * u(rng));
-  }
-  auto neighbours = [&](const LinkedCells& cells) {
-    std::vector<std::vector<int>> out(n);
-    for (int i = 0; i < n; ++i) cells.for_each_neighbour(i, [&](int j) { out[i].push_back(j); });
-    return out;
-  };
-  LinkedCells serial;
-  serial.build(x, r);
-  LinkedCells shared;
-  shared.prepare(x, r);
-  int team = 0;
-#pragma omp parallel num_threads(threads)
-  {
-    shared.fill(x, r);
-#pragma omp single
-    team = omp_get_num_threads();
-  }
-  ASSERT_EQ(team, threads) << "the parallel region did not get the threads asked for";
-  const auto expected = neighbours(serial), found = neighbours(shared);
-  long pairs = 0;
-  for (int i = 0; i < n; ++i) {
-    ASSERT_EQ(found[i], expected[i]) << "particle " << i << ", " << threads << " threads";
-    pairs += static_cast<long>(expected[i].size());
-  }
-  EXPECT_GT(pairs, 500);
-}
-
-INSTANTIATE_TEST_SUITE_P(Threads, LinkedCellsThreads, ::testing::Values(1, 2, 3, 4),
-                         [](const ::testing::TestParamInfo<int>& p) {
-                           return std::to_string(p.param) + "_threads";
-                         });
 
 }  // namespace
 }  // namespace polygran
