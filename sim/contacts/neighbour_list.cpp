@@ -26,6 +26,7 @@ void NeighbourList::prepare(const std::vector<Vec2>& position, const std::vector
   if (!(skin_fraction >= 0.0))
     throw std::invalid_argument("neighbour list: skin fraction " + std::to_string(skin_fraction) +
                                 "; expected a fraction of the largest radius >= 0");
+  built_ = false;  // until build(): a failed prepare leaves no list that looks valid
   double max_radius = 0.0;
   for (double r : radius) max_radius = std::max(max_radius, r);
   skin_ = skin_fraction * max_radius;

@@ -182,6 +182,22 @@ TEST(NeighbourList, RefusesANegativeSkin) {
   }
 }
 
+// A particle flown far away makes the cells refuse to be sized; the list
+// that was built before must then not pass for valid at the old positions.
+TEST(NeighbourList, IsStaleAfterAPrepareThatFailed) {
+  std::vector<Vec2> x;
+  std::vector<double> r;
+  scatter(500, 0.02, 0.02, 2, x, r);
+  NeighbourList list;
+  list.prepare(x, r, 0.2);
+  list.build(x, r);
+  ASSERT_FALSE(list.stale(x));
+  std::vector<Vec2> flown = x;
+  flown[7] = Vec2(1e4, 1e4);
+  EXPECT_THROW(list.prepare(flown, r, 0.2), std::runtime_error);
+  EXPECT_TRUE(list.stale(x));
+}
+
 // Built by several threads of a parallel region, the list is the one one
 // thread builds: every particle's candidates, in the same order.
 class NeighbourListThreads : public ::testing::TestWithParam<int> {};
