@@ -23,6 +23,14 @@ inline void thread_share(int n, int t, int nt, int& begin, int& end) {
   end = static_cast<int>(static_cast<std::int64_t>(n) * (t + 1) / nt);
 }
 
+// Whether two bounding circles (centres x, radii r, m) come closer than
+// `gap` (m; 0: whether they overlap): the one test of the broad phase, for
+// the cells with their skin and for the neighbour list's candidates.
+inline bool circles_closer_than(const Vec2& xi, double ri, const Vec2& xj, double rj, double gap) {
+  const double reach = ri + rj + gap;
+  return (xj - xi).squaredNorm() < reach * reach;
+}
+
 class LinkedCells {
  public:
   // Sorts the particles into cells covering their bounding box, of side the
@@ -61,8 +69,7 @@ class LinkedCells {
       for (int k = cell_start_[c0]; k < cell_start_[c1 + 1]; ++k) {
         const int j = cell_items_[k];
         if (j <= i) continue;
-        const double reach = ri + cell_radius_[k] + skin_;
-        if ((cell_position_[k] - x).squaredNorm() < reach * reach) f(j);
+        if (circles_closer_than(x, ri, cell_position_[k], cell_radius_[k], skin_)) f(j);
       }
     }
   }

@@ -48,7 +48,7 @@ class NeighbourList {
   void build(const std::vector<Vec2>& position, const std::vector<double>& radius);
 
   // Calls f(j) for every j > i whose bounding circle overlaps i's at
-  // `position` (the test of LinkedCells::for_each_neighbour), in increasing j.
+  // `position` (circles_closer_than with no gap), in increasing j.
   template <class F>
   void for_each_neighbour(int i, const std::vector<Vec2>& position,
                           const std::vector<double>& radius, F&& f) const {
@@ -56,8 +56,7 @@ class NeighbourList {
     const double ri = radius[i];
     for (int k = first_[i]; k < first_[i + 1]; ++k) {
       const int j = candidate_[k];
-      const double reach = ri + radius[j];
-      if ((position[j] - x).squaredNorm() < reach * reach) f(j);
+      if (circles_closer_than(x, ri, position[j], radius[j], 0.0)) f(j);
     }
   }
 
