@@ -11,7 +11,9 @@
 # 3. runs both codes in one sitting: 1 thread / 1 rank and 2 threads / 2 MPI
 #    ranks (Debian's LAMMPS has no OPENMP package, so its parallel case is
 #    MPI), each without and with cohesion;
-# 4. prints particle-steps per second and the ratios polygran/LAMMPS.
+# 4. prints particle-steps per second and the ratios polygran/LAMMPS; before
+#    and after the runs it checks that the two cores are free (two one-thread
+#    pile steps side by side against one alone) and warns when they were not.
 #
 # Environment: BUILD (default build/ of the checkout), WARM (LAMMPS untimed steps,
 # default 2000), STEPS (LAMMPS timed steps, default 3000), MIN_TIME (seconds
@@ -91,7 +93,30 @@ read -r _ XLO XHI YLO _ NPART _ < "$WORK/export.txt"
 echo "== pile: $NPART polygons exported to LAMMPS (rounding diameter $ROUNDING mm)"
 
 # --- 3. runs -----------------------------------------------------------------
-echo "== load before: $(uptime)"
+# Whether the two cores are both free: the one-thread pile step alone, then
+# two of it at once. A load average cannot tell (the runs themselves raise
+# it); on a shared host one vCPU is at times 20-45% slower than the other,
+# and a two-core figure measured then says nothing about either code.
+# core_check LABEL -> prints "solo a b" (particle-steps/s) and a line on stderr
+core_check() {
+  local label=$1 solo a b
+  one() {
+    "$BENCH" --benchmark_filter='BM_Step/tiles:1/threads:1/k_coh:0/' --benchmark_min_time=0.5 \
+      --benchmark_format=json 2>/dev/null \
+      | python3 -c 'import json,sys; print(json.load(sys.stdin)["benchmarks"][0]["items_per_second"])'
+  }
+  solo=$(one) || die "core check: bench_step failed"
+  one > "$WORK/core_a" & local pa=$!
+  one > "$WORK/core_b" & local pb=$!
+  wait "$pa" && wait "$pb" || die "core check: bench_step failed"
+  a=$(cat "$WORK/core_a"); b=$(cat "$WORK/core_b")
+  python3 -c 'import sys; s,a,b=map(float,sys.argv[2:]); print("== cores %s: one process alone %.3g particle-steps/s; two side by side %.3g / %.3g (%.0f%% / %.0f%%)" % (sys.argv[1], s, a, b, 100*a/s, 100*b/s), file=sys.stderr)' "$label" "$solo" "$a" "$b"
+  echo "$solo $a $b"
+}
+if [ -n "$MPIRUN" ]; then
+  out=$(core_check before) || die "core check failed"
+  read -r CORE_BEFORE_SOLO CORE_BEFORE_A CORE_BEFORE_B <<< "$out"
+fi
 echo "== polygran: bench_step, median of $REPS x ${MIN_TIME} s per case"
 PG_THREADS="[12]"; [ -n "$MPIRUN" ] || PG_THREADS=1
 "$BENCH" --benchmark_filter="BM_Step/tiles:1/threads:$PG_THREADS/k_coh:(0|$PG_KCOH)/" \
@@ -138,18 +163,22 @@ for ranks in 1 2; do
     read -r LMP[$ranks,$coh] KE[$ranks,$coh] NB[$ranks,$coh] <<< "$out"
   done
 done
-echo "== load after: $(uptime)"
-LOAD1=$(cut -d' ' -f1 /proc/loadavg)
-NCPU=$(nproc)
+CORES="1 1 1 1 1 1"
+if [ -n "$MPIRUN" ]; then
+  out=$(core_check after) || die "core check failed"
+  read -r CORE_AFTER_SOLO CORE_AFTER_A CORE_AFTER_B <<< "$out"
+  CORES="$CORE_BEFORE_SOLO $CORE_BEFORE_A $CORE_BEFORE_B $CORE_AFTER_SOLO $CORE_AFTER_A $CORE_AFTER_B"
+fi
 
 # --- 4. table ----------------------------------------------------------------
 ARGS=()
 for key in "${!LMP[@]}"; do ARGS+=("$key=${LMP[$key]}:${KE[$key]}:${NB[$key]}"); done
-python3 - "$WORK/polygran.json" "$PG_KCOH" "$LOAD1" "$NCPU" "${ARGS[@]}" <<'EOF'
+# shellcheck disable=SC2086
+python3 - "$WORK/polygran.json" "$PG_KCOH" "$CORES" "${ARGS[@]}" <<'EOF'
 import json, sys
 bench = json.load(open(sys.argv[1]))["benchmarks"]
 kcoh = sys.argv[2]
-load1, ncpu = float(sys.argv[3]), int(sys.argv[4])
+cores = [float(x) for x in sys.argv[3].split()]  # solo, a, b before; solo, a, b after
 pg = {}
 for b in bench:
     # the median of the repetitions (or the single run when there is one)
@@ -161,7 +190,7 @@ for b in bench:
     pg[(t, c)] = (b["items_per_second"], b.get("contacts_per_particle", float("nan")),
                   int(b.get("particles", 0)))
 lmp = {}
-for a in sys.argv[5:]:
+for a in sys.argv[4:]:
     key, val = a.split("=")
     r, c = map(int, key.split(","))
     ps, ke, nb = val.split(":")
@@ -183,8 +212,12 @@ for (r, c), (ps, _, _) in sorted(lmp.items()):
     if (r, c) in pg:
         print("  %d core%s, cohesion %-3s : %6.2f" % (r, "s" if r > 1 else "", "yes" if c else "no",
                                                      pg[(r, c)][0] / ps))
-if load1 > ncpu - 1:
-    print("warning: load average %.2f on %d cores at the end: the 2-core figures share the"
-          " machine with other work and are not reliable (1-core figures less affected)"
-          % (load1, ncpu))
+# Each of two processes side by side within 10% of one alone, before and
+# after: otherwise a core was shared or slowed (or the lone run was) while
+# the runs were made.
+ratios = [cores[1] / cores[0], cores[2] / cores[0], cores[4] / cores[3], cores[5] / cores[3]]
+if any(r > 1 for (r, c) in lmp) and not all(0.9 <= x <= 1.1 for x in ratios):
+    print("warning: two one-thread processes side by side ran at %s of one alone (before,"
+          " after): the host was busy, so this sitting's figures are not reliable, the 2-core"
+          " ones least of all" % " / ".join("%.0f%%" % (100 * x) for x in ratios))
 EOF

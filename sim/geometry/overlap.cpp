@@ -409,7 +409,8 @@ bool two_crossing_overlap(const LocalFrame& L, const Crossing& a, const Crossing
   double twice_area = 0.0;
   Vec2 moment = Vec2::Zero();
   Vec2 prev = Vec2::Zero();  // in->x - m
-  auto add = [&](const Vec2& x) {
+  // (Forced inline: called out of line, its running sums lived in memory.)
+  auto add = [&](const Vec2& x) __attribute__((always_inline)) {
     const Vec2 next = x - m;
     const double c = cross(prev, next);
     twice_area += c;
@@ -440,9 +441,12 @@ bool two_crossing_overlap(const LocalFrame& L, const Crossing& a, const Crossing
 }
 
 // Every other overlap: any number of crossings, points on or near edges they
-// were not built on, collinear stretches, full windows. Steps (5)-(9).
-Overlap general_overlap(const PolygonView& pi, const PolygonView& pj, const LocalFrame& L,
-                        const Crossing* crossing, int crossings);
+// were not built on, collinear stretches, full windows. Steps (5)-(9). Kept
+// out of line: inlined, its buffers (some 80 kB) made the stack frame of
+// every call of overlap() that size.
+__attribute__((noinline)) Overlap general_overlap(const PolygonView& pi, const PolygonView& pj,
+                                                  const LocalFrame& L, const Crossing* crossing,
+                                                  int crossings);
 
 }  // namespace
 
