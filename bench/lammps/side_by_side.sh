@@ -173,7 +173,6 @@ fi
 # --- 4. table ----------------------------------------------------------------
 ARGS=()
 for key in "${!LMP[@]}"; do ARGS+=("$key=${LMP[$key]}:${KE[$key]}:${NB[$key]}"); done
-# shellcheck disable=SC2086
 python3 - "$WORK/polygran.json" "$PG_KCOH" "$CORES" "${ARGS[@]}" <<'EOF'
 import json, sys
 bench = json.load(open(sys.argv[1]))["benchmarks"]
