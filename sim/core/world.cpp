@@ -89,6 +89,7 @@ int World::add_wall(const std::string& name, const std::vector<Vec2>& corners) {
   polar_angles(corners.data(), static_cast<int>(corners.size()), w.centre, w.polar_angle.data());
   w.angle_step = uniform_angle_step(w.polar_angle.data(), static_cast<int>(corners.size()));
   walls_.push_back(std::move(w));
+  neighbours_.invalidate();  // the next build finds which particles are near it
   forces_valid_ = false;
   return static_cast<int>(walls_.size()) - 1;
 }
@@ -151,7 +152,27 @@ std::string likely_cause(const WorldSettings& s, double mass, bool before_any_st
   return os.str();
 }
 
+// Whether the square of half-side r about x meets the wall's bounding box
+// (the cheap test before the exact overlap).
+bool reaches_box(const Vec2& x, double r, const Wall& wall) {
+  return !(x.x() + r < wall.box_min.x() || x.x() - r > wall.box_max.x() ||
+           x.y() + r < wall.box_min.y() || x.y() - r > wall.box_max.y());
+}
+
 }  // namespace
+
+void World::find_near_walls(int begin, int end) {
+  const Particles& p = particles_;
+  const double skin = neighbours_.skin();
+  for (int i = begin; i < end; ++i) {
+    std::uint64_t* near_walls = near_walls_.data() + std::size_t(i) * wall_words_;
+    const Vec2& x = p.position[i];
+    const double r = p.radius[i] + skin;
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
+      if (reaches_box(x, r, walls_[w])) near_walls[w / 64] |= std::uint64_t{1} << (w % 64);
+    }
+  }
+}
 
 void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
   const Particles& p = particles_;
@@ -225,35 +246,35 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
       record(kPairs, i, j, g, f, old);
       scratch.pair_j.push_back(j);
     });
-    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) {
-      const Wall& wall = walls_[w];
-      if (!wall.active) continue;
-      const Vec2& x = p.position[i];
-      const double r = p.radius[i];
-      if (x.x() + r < wall.box_min.x() || x.x() - r > wall.box_max.x() ||
-          x.y() + r < wall.box_min.y() || x.y() - r > wall.box_max.y())
-        continue;
-      const Overlap g = overlap(vi, wall.view());
-      if (g.status == OverlapStatus::separate) continue;
-      if (g.status == OverlapStatus::contained) {
-        if (scratch.error.empty())
-          scratch.error = "step " + std::to_string(step_) + ": " + describe_particle(p, i) +
-                          " lies entirely inside wall '" + wall.name + "'; expected crossing outlines (" +
-                          likely_cause(settings_, p.mass[i], initial_evaluation_) + ")";
-        continue;
+    const std::uint64_t* near_walls = near_walls_.data() + std::size_t(i) * wall_words_;
+    for (int word = 0; word < wall_words_; ++word) {
+      for (std::uint64_t bits = near_walls[word]; bits != 0; bits &= bits - 1) {
+        const int w = 64 * word + __builtin_ctzll(bits);
+        const Wall& wall = walls_[w];
+        if (!wall.active) continue;
+        if (!reaches_box(p.position[i], p.radius[i], wall)) continue;
+        const Overlap g = overlap(vi, wall.view());
+        if (g.status == OverlapStatus::separate) continue;
+        if (g.status == OverlapStatus::contained) {
+          if (scratch.error.empty())
+            scratch.error = "step " + std::to_string(step_) + ": " + describe_particle(p, i) +
+                            " lies entirely inside wall '" + wall.name + "'; expected crossing outlines (" +
+                            likely_cause(settings_, p.mass[i], initial_evaluation_) + ")";
+          continue;
+        }
+        if (too_deep(g, p.area[i]) && scratch.error.empty())
+          scratch.error = "step " + std::to_string(step_) + ": the overlap of " +
+                          describe_particle(p, i) + " with wall '" + wall.name + "' is " +
+                          std::to_string(g.overlap_area / p.area[i]) +
+                          " of the particle's area, above the limit " +
+                          std::to_string(settings_.limits.max_overlap_fraction) + "; " +
+                          likely_cause(settings_, p.mass[i], initial_evaluation_);
+        BodyMotion fixed;
+        fixed.centre = wall.centre;
+        const Contact* old = previous_wall_contacts_.find(i, w);
+        const ContactForces f = contact_forces(g, mi, fixed, old ? old->spring : 0.0, dt, law);
+        record(kWalls, i, w, g, f, old);
       }
-      if (too_deep(g, p.area[i]) && scratch.error.empty())
-        scratch.error = "step " + std::to_string(step_) + ": the overlap of " +
-                        describe_particle(p, i) + " with wall '" + wall.name + "' is " +
-                        std::to_string(g.overlap_area / p.area[i]) +
-                        " of the particle's area, above the limit " +
-                        std::to_string(settings_.limits.max_overlap_fraction) + "; " +
-                        likely_cause(settings_, p.mass[i], initial_evaluation_);
-      BodyMotion fixed;
-      fixed.centre = wall.centre;
-      const Contact* old = previous_wall_contacts_.find(i, w);
-      const ContactForces f = contact_forces(g, mi, fixed, old ? old->spring : 0.0, dt, law);
-      record(kWalls, i, w, g, f, old);
     }
     index(contacts_, i, pairs_before, pairs.size());
     index(wall_contacts_, i, walls_before, on_walls.size());
@@ -379,7 +400,11 @@ void World::compute_forces() {
   std::swap(previous_contacts_, contacts_);
   std::swap(previous_wall_contacts_, wall_contacts_);
   const bool rebuild = neighbours_.stale(particles_.position);
-  if (rebuild) neighbours_.prepare(particles_.position, particles_.radius, settings_.neighbour_skin);
+  if (rebuild) {
+    neighbours_.prepare(particles_.position, particles_.radius, settings_.neighbour_skin);
+    wall_words_ = (static_cast<int>(walls_.size()) + 63) / 64;
+    near_walls_.assign(std::size_t(n) * wall_words_, 0);
+  }
   for (ContactList* list : {&contacts_, &wall_contacts_}) {
     list->first.resize(n);
     list->count.resize(n);
@@ -392,7 +417,10 @@ void World::compute_forces() {
   {
     const int t = omp_get_thread_num();
     const int begin = pair_share_[t], end = pair_share_[t + 1];
-    if (rebuild) neighbours_.build(particles_.position, particles_.radius);
+    if (rebuild) {
+      neighbours_.build(particles_.position, particles_.radius);
+      find_near_walls(begin, end);  // the particles this thread evaluates below
+    }
     ThreadScratch& s = scratch_[t];
     for (const Part part : {kPairs, kWalls}) {
       s.list[part].clear();

@@ -123,6 +123,7 @@ class World {
 
   int thread_count() const;
   void balance_shares(int nt);
+  void find_near_walls(int begin, int end);
   void evaluate_pairs(int begin, int end, ThreadScratch& scratch);
   void gather_begin(ContactList& list, Part part);
   void gather_share(ContactList& list, Part part, int t, int begin, int end);
@@ -137,6 +138,13 @@ class World {
   ContactList contacts_, wall_contacts_;
   ContactList previous_contacts_, previous_wall_contacts_;
   NeighbourList neighbours_;
+  // The walls whose bounding box came within the neighbour skin of particle
+  // i at the last build of the list, as bits: wall w is bit w % 64 of
+  // near_walls_[i * wall_words_ + w / 64]. A step tests only those walls
+  // (the same walls in the same order as testing every one: a particle
+  // moves less than half the skin between builds, and walls do not move).
+  std::vector<std::uint64_t> near_walls_;
+  int wall_words_ = 0;
   std::vector<ThreadScratch> scratch_;
   std::vector<int> incoming_first_, incoming_;  // contacts where p is the j side
   std::vector<int> pair_j_;  // the j of each contact of contacts_, in order

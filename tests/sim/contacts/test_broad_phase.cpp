@@ -2,7 +2,8 @@
 // every pair of overlapping bounding circles (against all pairs), the list
 // keeps finding them, in increasing j, until a particle has moved half the
 // skin, and cells and list are the same whether one thread or several build
-// them.
+// them. A step tests a particle against the walls that were near it at the
+// last build, and a wall added later is among them.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -16,6 +17,9 @@
 
 #include "contacts/linked_cells.h"
 #include "contacts/neighbour_list.h"
+#include "core/state_hash.h"
+#include "core/world.h"
+#include "geometry/polygon.h"
 
 namespace polygran {
 namespace {
@@ -232,6 +236,49 @@ TEST_P(NeighbourListThreads, BuildingInParallelGivesTheListOfOneThread) {
 INSTANTIATE_TEST_SUITE_P(Threads, NeighbourListThreads, ::testing::Values(1, 2, 3, 4),
                          [](const ::testing::TestParamInfo<int>& p) {
                            return std::to_string(p.param) + "_threads";
+                         });
+
+// A 15-gon (circumradius 0.5 mm) flies at 0.5 m/s, without gravity, at a
+// wall 0.2 mm beyond its reach that is added after the first step, i.e.
+// after the neighbour list (and with it the walls near each particle) was
+// built. It must bounce off the wall, and the trajectory must not depend on
+// the skin: with a skin of 0 the list is built for every step; with 10 r_max
+// the particle never moves far enough to make it stale, so only the wall's
+// own addition brings the new wall into the particle's list.
+class NearWalls : public ::testing::TestWithParam<double> {};
+
+TEST_P(NearWalls, AWallAddedAfterTheListWasBuiltStopsTheParticle) {
+  auto run = [](double skin, double& final_velocity, double& reach) {
+    WorldSettings s;
+    s.gravity = Vec2::Zero();
+    s.neighbour_skin = skin;
+    World w(s);
+    const double r = 0.5e-3;
+    w.add_particle(regular_polygon(15, r), 5000.0, Vec2(0.5, 0.0));
+    w.step();
+    const double wall_x = w.particles().position[0].x() + r + 0.2e-3;
+    w.add_wall("wall", rectangle(wall_x, -2e-3, wall_x + 1e-3, 2e-3));
+    reach = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      w.step();
+      reach = std::max(reach, w.particles().position[0].x() + r - wall_x);
+    }
+    final_velocity = w.particles().velocity[0].x();
+    return state_hash(w);
+  };
+  double v = 0.0, reach = 0.0, v0 = 0.0, reach0 = 0.0;
+  const std::uint64_t hash = run(GetParam(), v, reach);
+  const std::uint64_t every_step = run(0.0, v0, reach0);
+  EXPECT_LT(v, -0.1) << "the particle did not bounce off the wall (skin " << GetParam() << " r_max)";
+  EXPECT_GT(reach, 0.0) << "the particle never reached the wall";
+  EXPECT_LT(reach, 0.05e-3) << "the particle went " << reach << " m into the wall";
+  EXPECT_EQ(hash, every_step) << "skin " << GetParam() << " r_max against a build every step";
+}
+
+INSTANTIATE_TEST_SUITE_P(Skins, NearWalls, ::testing::Values(0.0, 0.2, 10.0),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                           return "skin_" + std::to_string(static_cast<int>(p.param * 100)) +
+                                  "_percent";
                          });
 
 }  // namespace
