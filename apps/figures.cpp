@@ -75,8 +75,9 @@ vis::CraterOverlay crater_overlay(const Run& run, vis::FrameData& frame) {
 
 std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRequest& r) {
   std::vector<fs::path> written;
-  const fs::path out = run_dir / "figures";
-  fs::create_directories(out);
+  if (!fs::exists(run_dir / "series.pvd"))
+    throw UsageError(run_dir.string() + ": no series.pvd; expected a run folder (or a sweep folder, with sweep.csv)");
+  const fs::path out = run_dir / "figures";  // made with the first figure: a refused request leaves none
   vis::FigureOptions options;
   options.width = r.width;
   const std::vector<vis::SeriesEntry> series = vis::read_series(run_dir);
@@ -86,6 +87,7 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   vis::FrameData frame = vis::load_frame(run_dir, index);
   auto save = [&](const vis::Figure& f, const std::string& name) {
     const fs::path p = out / name;
+    fs::create_directories(out);
     vis::save_png(f, p);
     written.push_back(p);
   };
@@ -123,6 +125,11 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
       throw UsageError(run_dir.string() + ": cannot render the crater or clogging figure: " + why_not);
     if (why_not.empty()) {
       const Run& run = *opened;
+      const bool crater = run.crater() && run.config().text("run.scene") == "crater";
+      for (const char* kind : {"crater", "clogging"})
+        if (named(r, kind) && !crater)
+          throw UsageError(run_dir.string() + ": cannot render the " + kind + " figure: the run is a " +
+                           run.config().text("run.scene") + ", not a crater");
       if (run.crater() && run.config().text("run.scene") == "crater" && wants(r, "crater")) {
         vis::FrameData with_regions = vis::load_frame(run_dir, index);
         const vis::CraterOverlay overlay = crater_overlay(run, with_regions);
@@ -142,6 +149,9 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
       }
     }
   }
+  if (named(r, "outflow") && !fs::exists(run_dir / "outflow.csv"))
+    throw UsageError(run_dir.string() + ": cannot render the outflow figure: the run has no outflow.csv "
+                     "(a crater's, written when the run ends)");
   if (wants(r, "outflow") && fs::exists(run_dir / "outflow.csv")) {
     vis::PlotOptions o;
     o.title = "Outflow";
@@ -153,6 +163,7 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
     vis::AnimationOptions a;
     a.figure = options;
     a.figure.width = std::min(r.width, 960);
+    fs::create_directories(out);
     const auto frames = vis::render_animation(run_dir, out / "frames", a);
     written.insert(written.end(), frames.begin(), frames.end());
     if (vis::ffmpeg_available() && vis::encode_mp4(out / "frames", out / "run.mp4")) written.push_back(out / "run.mp4");

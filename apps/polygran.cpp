@@ -45,20 +45,25 @@ int progress_decimals(double max_time) {
   return std::clamp(2 - static_cast<int>(std::floor(std::log10(max_time))), 4, 15);
 }
 
+std::string progress_line(const Progress& p) {
+  const int decimals = progress_decimals(p.max_time);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "t = %.*f / %.*f s  step %lld  %.0f steps/s  %d particles%s  frames %d  %s  (at most %s left)",
+                decimals, p.time, decimals, p.max_time, static_cast<long long>(p.step), p.steps_per_second,
+                p.particles,
+                p.remaining >= 0 ? (", " + std::to_string(p.remaining) + " over the outlet").c_str() : "",
+                p.frames, p.status.c_str(), format_duration(p.eta_seconds).c_str());
+  return line;
+}
+
 // A live line on a terminal; plain log lines otherwise (batch jobs, CI).
 ProgressCallback progress_printer() {
   const bool tty = isatty(fileno(stderr));
   return [tty](const Progress& p) {
-    const int decimals = progress_decimals(p.max_time);
-    char line[320];
-    std::snprintf(line, sizeof line,
-                  "t = %.*f / %.*f s  step %lld  %.0f steps/s  %d particles%s  frames %d  %s  (at most %s left)",
-                  decimals, p.time, decimals, p.max_time, static_cast<long long>(p.step), p.steps_per_second,
-                  p.particles,
-                  p.remaining >= 0 ? (", " + std::to_string(p.remaining) + " over the outlet").c_str() : "",
-                  p.frames, p.status.c_str(), format_duration(p.eta_seconds).c_str());
-    if (tty) std::fprintf(stderr, "\r\033[K%s", line);
-    else std::fprintf(stderr, "%s\n", line);
+    const std::string line = progress_line(p);
+    if (tty) std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    else std::fprintf(stderr, "%s\n", line.c_str());
     std::fflush(stderr);
   };
 }
@@ -131,7 +136,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--vary", vary, "key=v1,v2,... e.g. law.k_coh=0,1e5,2e5")->required();
   sweep->add_option("--out", sweep_out, "Sweep folder (default: runs/<config name>-sweep)");
   sweep->add_option("--set", sweep_sets, "Override a key for every run (repeatable)");
-  sweep->add_option("--parallel", parallel_runs, "Runs side by side (default: the number of cores)");
+  sweep->add_option("--parallel", parallel_runs, "Runs side by side (default 0: the number of cores)")
+      ->check(CLI::NonNegativeNumber);
 
   std::string analyze_dir;
   CLI::App* analyze = app.add_subcommand("analyze", "Measure a run's final state again (metrics.json, CSV files)");
@@ -148,8 +154,9 @@ int main(int argc, char** argv) {
   std::string what = "all";
   CLI::App* render = app.add_subcommand("render", "Render figures of a run folder (or the plots of a sweep folder)");
   render->add_option("dir", render_dir, "Run or sweep folder")->required()->check(CLI::ExistingDirectory);
-  render->add_option("--frame", request.frame, "Frame of series.pvd (negative: from the end; default -1, the last)");
-  render->add_option("--what", what,
+  CLI::Option* render_frame =
+      render->add_option("--frame", request.frame, "Frame of series.pvd (negative: from the end; default -1, the last)");
+  CLI::Option* render_what = render->add_option("--what", what,
                      "Comma-separated kinds: all, layers, crater, speed, contacts, kinetic_energy, force_chains, "
                      "clogging, outflow, animation");
   render->add_option("--width", request.width, "Image width in pixels")->check(CLI::Range(64, 16384));
@@ -187,10 +194,19 @@ int main(int argc, char** argv) {
       const SweepSpec spec = parse_vary(vary);
       if (sweep_out.empty()) sweep_out = (fs::path("runs") / (fs::path(sweep_config).stem().string() + "-sweep")).string();
       if (parallel_runs <= 0) parallel_runs = static_cast<int>(std::thread::hardware_concurrency());
-      std::cout << "sweep of " << spec.key << " over " << spec.values.size() << " values into " << sweep_out
-                << " (" << parallel_runs << " side by side)\n";
-      const SweepResult r = run_sweep(sweep_config, sweep_sets, spec, sweep_out, parallel_runs,
-                                      [](const std::string& line) { std::cout << "  " << line << std::endl; });
+      const std::size_t values = spec.values.size();
+      std::cout << "sweep of " << spec.key << " over " << values << (values == 1 ? " value" : " values")
+                << " into " << sweep_out << " ("
+                << std::min<std::size_t>(static_cast<std::size_t>(parallel_runs), values) << " side by side)\n";
+      // Progress as log lines, one per report of each run (several runs at once
+      // would fight over one live line).
+      const SweepResult r = run_sweep(
+          sweep_config, sweep_sets, spec, sweep_out, parallel_runs,
+          [](const std::string& line) { std::cout << "  " << line << std::endl; },
+          [](const fs::path& dir, const Progress& p) {
+            std::fprintf(stderr, "  %s: %s\n", dir.string().c_str(), progress_line(p).c_str());
+            std::fflush(stderr);
+          });
       std::cout << "table: " << r.table.string() << "\n";
 #ifdef POLYGRAN_WITH_VIS
       if (!r.interrupted)
@@ -207,19 +223,22 @@ int main(int argc, char** argv) {
       const fs::path dir = render_dir;
       std::vector<fs::path> files;
       if (fs::exists(dir / "sweep.csv")) {
+        if (render_frame->count() > 0 || render_what->count() > 0)
+          throw UsageError(dir.string() + ": a sweep folder's plots take no --frame or --what (they are drawn "
+                           "from sweep.csv); render one of its runs for those");
         files = app::render_sweep_figures(dir);
       } else {
         request.what.clear();
         std::stringstream list(what);
-        for (std::string kind; std::getline(list, kind, ',');) {
-          const auto& kinds = app::figure_kinds();
-          if (kind != "all" && std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
-            std::cerr << "polygran render: unknown figure kind '" << kind << "'; expected all or one of:";
-            for (const auto& k : kinds) std::cerr << " " << k;
-            std::cerr << "\n";
-            return kUsage;
-          }
-          request.what.push_back(kind);
+        for (std::string kind; std::getline(list, kind, ',');) request.what.push_back(kind);
+        if (request.what.empty()) request.what.push_back("");
+        const auto& kinds = app::figure_kinds();
+        for (const std::string& kind : request.what) {
+          if (kind == "all" || std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) continue;
+          std::cerr << "polygran render: unknown figure kind '" << kind << "'; expected all or one of:";
+          for (const auto& k : kinds) std::cerr << " " << k;
+          std::cerr << "\n";
+          return kUsage;
         }
         files = app::render_run_figures(dir, request);
       }
@@ -230,6 +249,9 @@ int main(int argc, char** argv) {
     if (*analyze) {
       const Run r = Run::open(analyze_dir);
       if (analyze_frame_option->count() > 0) {
+        if (!r.crater() || r.config().text("run.scene") != "crater")
+          throw UsageError(analyze_dir + ": --frame measures a crater's frames; this run is a " +
+                           r.config().text("run.scene") + " (analyze without --frame measures its state)");
         const int index = frame_index(analyze_dir, analyze_frame_index, r.series().frame_count());
         const analysis::MetricList metrics = analyze_frame(r, index);
         char name[32];

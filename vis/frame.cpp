@@ -14,8 +14,9 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkXMLDataElement.h>
-#include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUtilities.h>
+
+#include "io/frame_reader.h"
 
 namespace fs = std::filesystem;
 
@@ -32,15 +33,7 @@ int frame_number_from(const fs::path& file) {
 
 vtkSmartPointer<vtkPolyData> read_vtp(const fs::path& file) {
   if (file.empty()) return nullptr;
-  if (!fs::exists(file)) throw std::runtime_error("missing frame file " + file.string());
-  vtkNew<vtkXMLPolyDataReader> reader;
-  reader->SetFileName(file.string().c_str());
-  reader->Update();
-  if (reader->GetErrorCode() != 0 || reader->GetOutput() == nullptr)
-    throw std::runtime_error("cannot read " + file.string());
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->ShallowCopy(reader->GetOutput());
-  return out;
+  return read_polydata_file(file);
 }
 
 double field_value(vtkPolyData* data, const char* name) {

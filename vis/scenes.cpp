@@ -588,11 +588,15 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
   std::vector<OverlayLabel> labels = overlay.labels;
   if (labels.empty() && overlay.auto_labels && region != nullptr) {
     const std::vector<std::array<double, 2>> centers = particle_centers(*particles);
+    // Grains touching nothing are in flight, not in a heap (as the analysis'
+    // outlines have it): they place no letter.
+    vtkDataArray* contacts = particles->GetCellData()->GetArray("contacts");
     for (int r = 1; r <= 3; ++r) {
       double sx = 0, top = -1e300;
       int n = 0;
       for (vtkIdType c = 0; c < particles->GetNumberOfCells(); ++c) {
         if (cell_int(region, c, 0) != r) continue;
+        if (contacts != nullptr && cell_int(contacts, c, 0) == 0) continue;
         sx += centers[static_cast<std::size_t>(c)][0];
         top = std::max(top, centers[static_cast<std::size_t>(c)][1]);
         ++n;

@@ -39,8 +39,16 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
   const CraterGeometry& g = geometry;
 
   m.labels = region_labels(grains, g, options.max_speed);
-  const std::vector<unsigned char> box = in_box_mask(grains, g, options.max_speed);
-  const std::vector<unsigned char> in_c = region_mask(m.labels, kRegionC);
+  std::vector<unsigned char> box = in_box_mask(grains, g, options.max_speed);
+  std::vector<unsigned char> in_c = region_mask(m.labels, kRegionC);
+  // A grain touching nothing is in flight (falling through the outlet,
+  // bouncing off the surface), not part of a heap; a rattler inside a heap has
+  // no contact either, but it never tops a bin.
+  if (options.outlines_skip_grains_in_flight) {
+    const std::vector<int> z = contacts_per_particle(grains.size(), contacts, true);
+    for (int p = 0; p < grains.size(); ++p)
+      if (z[p] == 0) box[p] = in_c[p] = 0;
+  }
   const double w = options.bin_width_d * d;
   m.profile_A = height_profile(grains, box, g.x_left, g.x_outlet_left, w, g.y_floor);
   if (g.x_outlet_right > g.x_outlet_left)

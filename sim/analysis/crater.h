@@ -38,6 +38,11 @@ struct CraterAnalysisOptions {
   double floor_threshold_d = 0.0; // height (in d) up to which a bin is bare floor
   double fit_margin = 0.1;        // see SlopeOptions
   double max_speed = 0.0;         // m/s; > 0 (with velocities): faster grains are in no region
+  // The outlines are the heaps': a grain that touches nothing (no contact in
+  // `contacts`, walls included) is in flight and raises no bin. It keeps its
+  // region and counts in the contact numbers (z = 0, as a rattler). For
+  // states whose contacts are all given (a run's); off for bare outlines.
+  bool outlines_skip_grains_in_flight = false;
   bool hann_window = false;       // raggedness spectrum window
   int histogram_bins = 40;        // contact length / overlap area histograms
   bool wall_contacts_in_length_statistics = false;

@@ -73,7 +73,8 @@ int World::add_particle(const std::vector<Vec2>& corners, double density, const 
 
 int World::add_wall(const std::string& name, const std::vector<Vec2>& corners) {
   if (static_cast<int>(corners.size()) > kMaxCorners)
-    throw std::invalid_argument("wall '" + name + "': too many corners");
+    throw std::invalid_argument("wall '" + name + "': " + std::to_string(corners.size()) +
+                                " corners; expected at most " + std::to_string(kMaxCorners));
   check_convex_ccw(corners, "wall '" + name + "'");
   Wall w;
   w.name = name;
@@ -174,10 +175,9 @@ void World::find_near_walls(int begin, int end) {
   }
 }
 
-void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
+void World::evaluate_pairs(int begin, int end, double elapsed, ThreadScratch& scratch) {
   const Particles& p = particles_;
   const ContactLaw& law = settings_.law;
-  const double dt = settings_.dt;
   auto motion = [&](int k) {
     BodyMotion b;
     b.centre = p.position[k];
@@ -242,7 +242,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
                         likely_cause(settings_, std::min(p.mass[i], p.mass[j]), initial_evaluation_);
       const Contact* old = previous_contacts_.find(i, j);
       const ContactForces f =
-          contact_forces(g, mi, motion(j), old ? old->spring : 0.0, dt, law);
+          contact_forces(g, mi, motion(j), old ? old->spring : 0.0, elapsed, law);
       record(kPairs, i, j, g, f, old);
       scratch.pair_j.push_back(j);
     });
@@ -272,7 +272,7 @@ void World::evaluate_pairs(int begin, int end, ThreadScratch& scratch) {
         BodyMotion fixed;
         fixed.centre = wall.centre;
         const Contact* old = previous_wall_contacts_.find(i, w);
-        const ContactForces f = contact_forces(g, mi, fixed, old ? old->spring : 0.0, dt, law);
+        const ContactForces f = contact_forces(g, mi, fixed, old ? old->spring : 0.0, elapsed, law);
         record(kWalls, i, w, g, f, old);
       }
     }
@@ -391,7 +391,7 @@ void World::index_incoming() {
   for (int c = 0; c < static_cast<int>(pair_j_.size()); ++c) incoming_[cursor[pair_j_[c]]++] = c;
 }
 
-void World::compute_forces() {
+void World::evaluate_forces(double elapsed) {
   const int n = particles_.size();
   const int nt = thread_count();
   if (static_cast<int>(scratch_.size()) != nt) scratch_.resize(nt);
@@ -428,7 +428,7 @@ void World::compute_forces() {
     }
     s.pair_j.clear();
     s.error.clear();
-    evaluate_pairs(begin, end, s);
+    evaluate_pairs(begin, end, elapsed, s);
 #pragma omp barrier
 #pragma omp single
     {
@@ -464,11 +464,10 @@ void World::check_motion(int begin, int end, std::string& error) const {
                         std::isfinite(p.position[k].y()) && std::isfinite(p.angular_velocity[k]);
     if (finite && speed <= vmax) continue;
     std::ostringstream os;
-    os << "step " << step_ << ": " << describe_particle(p, k) << " has "
-       << (finite ? "speed " + std::to_string(speed) + " m/s, above the limit " +
-                        std::to_string(vmax) + " m/s"
-                  : std::string("a non-finite position or velocity"))
-       << "; " << likely_cause(settings_, p.mass[k], false);
+    os << "step " << step_ << ": " << describe_particle(p, k) << " has ";
+    if (finite) os << "speed " << speed << " m/s, above the limit " << vmax << " m/s";
+    else os << "a non-finite position or velocity";
+    os << "; " << likely_cause(settings_, p.mass[k], false);
     error = os.str();
     return;
   }
@@ -487,7 +486,7 @@ void World::step() {
     drift(particles_, begin, end, dt);
     place_corners(particles_, begin, end);
   }
-  compute_forces();  // leaves every scratch error empty, or throws
+  evaluate_forces(dt);  // leaves every scratch error empty, or throws
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();

@@ -5,6 +5,7 @@
 // and forces, accumulation, kick, sanity checks (docs/ARCHITECTURE.md).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,15 @@ struct WorldSettings {
   // memory runs out (about 1 kB per 15-gon).
   std::int64_t max_particles = 2'000'000;
 };
+
+// The clock of a World is a sum of steps of dt, which falls off the decimal
+// grid by its rounding (0.8 s of 2e-6 s steps sums to 0.79999999999243).
+// Events every `interval` (frames, the protocol's looks; interval >= dt)
+// fall on the step nearest k * interval: after the one at time t, the next
+// is due at this time, and due at a step whose time is within dt / 2 of it.
+inline double next_grid_time(double t, double interval) {
+  return (std::round(t / interval) + 1.0) * interval;
+}
 
 // Thrown when a run blows up or meets an impossible configuration; the
 // message names the step, the particles and the likely cause.
@@ -80,8 +90,12 @@ class World {
                ContactList contacts, ContactList wall_contacts, double time, std::int64_t step);
 
   // Recomputes the contacts and forces of the current positions (done
-  // automatically before the first step).
-  void compute_forces();
+  // automatically before the first step, and before a step whose forces were
+  // made invalid). No time passes: the tangential springs keep what the last
+  // evaluation left them (each is the integral of v_t dt since its contact
+  // began, so it must not depend on how often a state is evaluated), capped
+  // by the Coulomb limit of the new normal force.
+  void compute_forces() { evaluate_forces(0.0); }
 
   WorldSettings& settings() { return settings_; }
   const WorldSettings& settings() const { return settings_; }
@@ -100,7 +114,8 @@ class World {
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   void set_clock(double time, std::int64_t step) { time_ = time; step_ = step; }
-  // Forces are valid for the current positions (false after adding bodies).
+  // Forces are valid for the current positions and law (false after adding
+  // bodies or switching a wall; set it false after changing the law).
   bool forces_valid() const { return forces_valid_; }
   void set_forces_valid(bool v) { forces_valid_ = v; }
 
@@ -121,10 +136,14 @@ class World {
     std::string error;
   };
 
+  // The contacts and forces of the current positions, `elapsed` (s) after the
+  // evaluation whose contacts carry the springs: dt after a drift, 0 for a
+  // configuration evaluated again.
+  void evaluate_forces(double elapsed);
   int thread_count() const;
   void balance_shares(int nt);
   void find_near_walls(int begin, int end);
-  void evaluate_pairs(int begin, int end, ThreadScratch& scratch);
+  void evaluate_pairs(int begin, int end, double elapsed, ThreadScratch& scratch);
   void gather_begin(ContactList& list, Part part);
   void gather_share(ContactList& list, Part part, int t, int begin, int end);
   void index_incoming();

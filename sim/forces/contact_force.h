@@ -118,7 +118,9 @@ struct ContactForces {
 struct Overlap;
 
 // The forces of one contact. `spring` is the tangential force the pair carried
-// at the end of the previous step (0 for a new contact); dt is the time step.
+// at the end of the previous evaluation (0 for a new contact); dt is the time
+// since then (s): the time step after a drift, 0 when an unchanged
+// configuration is evaluated again (a wall switched off, the law changed).
 ContactForces contact_forces(const Overlap& g, const BodyMotion& i, const BodyMotion& j,
                              double spring, double dt, const ContactLaw& law);
 

@@ -306,6 +306,7 @@ std::string serialize_checkpoint(const Checkpoint& c) {
   out.pod(s.law.tangential_stiffness_ratio);
   out.pod(s.law.tangential_damping);
   out.pod(static_cast<std::int32_t>(s.law.force_point));
+  out.pod(static_cast<std::uint8_t>(s.law.damping_couple ? 1 : 0));
   out.pod(s.limits.max_overlap_fraction);
   out.pod(s.limits.max_speed);
 
@@ -447,6 +448,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
       force_point != static_cast<std::int32_t>(ForcePoint::overlap_centroid))
     in.fail("force point " + std::to_string(force_point) + ", expected 0 or 1");
   s.law.force_point = static_cast<ForcePoint>(force_point);
+  const auto damping_couple = in.pod<std::uint8_t>("settings");
+  if (damping_couple > 1)
+    in.fail("damping couple switch " + std::to_string(damping_couple) + ", expected 0 or 1");
+  s.law.damping_couple = damping_couple == 1;
   s.limits.max_overlap_fraction = in.pod<double>("settings");
   s.limits.max_speed = in.pod<double>("settings");
   s.threads = 0;
@@ -529,9 +534,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
 }
 
 void restore_checkpoint(World& world, Checkpoint c) {
-  const int threads = world.settings().threads;
-  world.settings() = c.settings;
-  world.settings().threads = threads;
+  // The model comes from the checkpoint; how the World computes it (threads,
+  // skin, particle guard) stays the World's own.
+  WorldSettings& s = world.settings();
+  s.dt = c.settings.dt;
+  s.gravity = c.settings.gravity;
+  s.law = c.settings.law;
+  s.limits = c.settings.limits;
   std::vector<Vec2> world_corners = std::move(c.particles.world_corners);
   world.restore(std::move(c.particles), std::move(c.info), std::move(c.walls),
                 std::move(c.contacts), std::move(c.wall_contacts), c.time, c.step);

@@ -30,7 +30,8 @@
 namespace polygran {
 
 // 2: contact details apart from the contacts, and optional.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 3: the damping couple's switch among the settings.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 inline constexpr char kCheckpointMagic[9] = "PGRNCKPT";
 
 // A checkpoint that cannot be loaded: missing, of another format version,
@@ -43,7 +44,9 @@ class CheckpointError : public std::runtime_error {
 
 // The contents of a checkpoint file.
 struct Checkpoint {
-  // The settings of the saved run (threads is not saved: 0 after reading).
+  // The settings of the saved run. Saved and restored: the model (dt, gravity,
+  // the contact law, the blow-up limits); not saved, default after reading,
+  // and left as they were by restore_checkpoint: threads, skin, guards.
   WorldSettings settings;
   double time = 0.0;
   std::int64_t step = 0;

@@ -8,8 +8,11 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkCommand.h>
+#include <vtkNew.h>
 
 #include <stdexcept>
+#include <string>
 
 #include "io/vtk_series.h"
 
@@ -19,16 +22,38 @@ namespace fs = std::filesystem;
 
 namespace {
 
-vtkSmartPointer<vtkPolyData> read_polydata(const fs::path& file) {
+// Collects the errors a VTK reader reports (a truncated file parses as an
+// empty data set and sets no error code: only its error events tell).
+class ErrorCapture : public vtkCommand {
+ public:
+  static ErrorCapture* New() { return new ErrorCapture; }
+  void Execute(vtkObject*, unsigned long, void* text) override {
+    if (!messages.empty()) messages += "; ";
+    messages += text != nullptr ? static_cast<const char*>(text) : "unknown error";
+  }
+  std::string messages;
+};
+
+}  // namespace
+
+vtkSmartPointer<vtkPolyData> read_polydata_file(const fs::path& file) {
   if (!fs::exists(file)) throw std::runtime_error(file.string() + ": no such frame file");
   auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+  vtkNew<ErrorCapture> errors;
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
   reader->SetFileName(file.string().c_str());
   reader->Update();
   vtkSmartPointer<vtkPolyData> data = reader->GetOutput();
-  if (data == nullptr || reader->GetErrorCode() != 0)
-    throw std::runtime_error(file.string() + ": not a readable VTK XML PolyData file");
+  if (data == nullptr || reader->GetErrorCode() != 0 || !errors->messages.empty()) {
+    std::string what = errors->messages;
+    while (!what.empty() && (what.back() == '\n' || what.back() == ' ')) what.pop_back();
+    throw std::runtime_error(file.string() + ": not a readable VTK XML PolyData file (truncated or corrupted" +
+                             (what.empty() ? std::string() : ": " + what) + ")");
+  }
   return data;
 }
+
+namespace {
 
 vtkDataArray* cell_array(vtkPolyData* data, const char* name, int components, const fs::path& file) {
   vtkDataArray* a = data->GetCellData()->GetArray(name);
@@ -45,7 +70,7 @@ FrameSnapshot read_frame(const fs::path& run_dir, int frame) {
   FrameSnapshot s;
   const fs::path pfile = run_dir / VtkSeries::frame_file(0, frame);
   const fs::path cfile = run_dir / VtkSeries::frame_file(1, frame);
-  vtkSmartPointer<vtkPolyData> p = read_polydata(pfile);
+  vtkSmartPointer<vtkPolyData> p = read_polydata_file(pfile);
   if (vtkDataArray* t = p->GetFieldData()->GetArray("TimeValue")) s.time = t->GetTuple1(0);
   vtkDataArray* id = cell_array(p, "id", 1, pfile);
   vtkDataArray* center = cell_array(p, "center", 3, pfile);
@@ -74,7 +99,7 @@ FrameSnapshot read_frame(const fs::path& run_dir, int frame) {
     s.velocity.emplace_back(v[0], v[1]);
     s.radius.push_back(radius->GetTuple1(c));
   }
-  vtkSmartPointer<vtkPolyData> q = read_polydata(cfile);
+  vtkSmartPointer<vtkPolyData> q = read_polydata_file(cfile);
   vtkDataArray* ci = cell_array(q, "i", 1, cfile);
   vtkDataArray* cj = cell_array(q, "j", 1, cfile);
   vtkDataArray* length = cell_array(q, "contact_length", 1, cfile);

@@ -3,10 +3,14 @@
 // so that the measurements of sim/analysis run on a finished run's files.
 #pragma once
 
+#include <vtkSmartPointer.h>
+
 #include <filesystem>
 #include <vector>
 
 #include "analysis/inputs.h"
+
+class vtkPolyData;
 
 namespace polygran {
 
@@ -29,6 +33,11 @@ struct FrameSnapshot {
     return g;
   }
 };
+
+// Reads one VTK XML PolyData file (.vtp). Throws std::runtime_error naming the
+// file when it is missing, or truncated or otherwise unreadable (with VTK's
+// message), never an empty data set for a damaged file.
+vtkSmartPointer<vtkPolyData> read_polydata_file(const std::filesystem::path& file);
 
 // Reads frames/particles_NNNNNN.vtp and frames/contacts_NNNNNN.vtp of frame
 // `frame` in run_dir. Throws std::runtime_error naming the file and the array

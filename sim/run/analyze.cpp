@@ -30,8 +30,9 @@ void add_run_metrics(analysis::MetricList& m, const Run& run) {
 // watched after k_coh = 0 ends there with the outcome unclogged or
 // still_clogged, not time_limit).
 void add_protocol_metrics(analysis::MetricList& m, const DrainingProtocol& p, const Run& run) {
+  const double half_step = 0.5 * run.world().settings().dt;  // the step nearest max_time
   const bool at_limit = p.outcome() == DrainOutcome::time_limit ||
-                        run.world().time() >= run.config().real("run.max_time");
+                        run.world().time() >= run.config().real("run.max_time") - half_step;
   const bool clogged = p.clog_detected_time() >= 0.0;
   const bool opened = p.opening_time() >= 0.0;
   m.push_back(analysis::metric("stopper_opened_at", opened ? p.opening_time() : analysis::kNaN, "s"));
@@ -62,12 +63,20 @@ analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::Outf
 
 }  // namespace
 
+// A run's state lists every contact: its outlines are those of the heaps,
+// without the grains in flight (docs/metrics.md, Regions).
+analysis::CraterAnalysisOptions run_crater_options() {
+  analysis::CraterAnalysisOptions o;
+  o.outlines_skip_grains_in_flight = true;
+  return o;
+}
+
 analysis::CraterMeasurements measure_run_crater(const Run& run) {
   const World& w = run.world();
   return analysis::measure_crater(
       analysis::grains_view(w.particles()),
       analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
-      run.crater()->geometry);
+      run.crater()->geometry, run_crater_options());
 }
 
 analysis::MetricList analyze_frame(const Run& run, int frame) {
@@ -76,7 +85,7 @@ analysis::MetricList analyze_frame(const Run& run, int frame) {
                              run.config().text("run.scene"));
   const FrameSnapshot s = read_frame(run.run_dir(), frame);
   const analysis::CraterMeasurements m =
-      analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry);
+      analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry, run_crater_options());
   analysis::MetricList metrics = analysis::crater_metrics(m);
   metrics.push_back(analysis::metric("frame", frame, "count"));
   metrics.push_back(analysis::metric("time", s.time, "s"));

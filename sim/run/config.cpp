@@ -440,6 +440,17 @@ void check_consistency(const Config& c) {
       throw ConfigError(c.where(key) + ": key '" + key + "' = " + format_number(c.real(key)) +
                         " is shorter than the time step integration.dt = " + format_number(dt) +
                         "; expected at least " + format_number(dt) + " s");
+  // The protocol ends the run at its first look at or after run.max_time: a
+  // look less often than that would let the run go on past it.
+  if (c.real("protocol.check_interval") > c.real("run.max_time"))
+    throw ConfigError(c.where("protocol.check_interval") + ": key 'protocol.check_interval' = " +
+                      format_number(c.real("protocol.check_interval")) + " is longer than run.max_time = " +
+                      format_number(c.real("run.max_time")) + "; expected at most " +
+                      format_number(c.real("run.max_time")) + " s");
+  if (c.text("run.scene") != "free" && (!c.free_particles.empty() || !c.free_walls.empty()))
+    throw ConfigError(c.source + ": [[free.particle]] and [[free.wall]] tables are read by run.scene = "
+                      "\"free\" only, and run.scene is \"" + c.text("run.scene") +
+                      "\"; expected them removed, or run.scene = \"free\"");
   if (c.text("run.scene") == "free" && c.free_particles.empty())
     throw ConfigError(c.source + ": run.scene = \"free\" needs at least one [[free.particle]]");
 }

@@ -17,13 +17,15 @@ std::string CraterExperiment::status() const {
 }
 
 void SettlingExperiment::after_step(World& world) {
-  if (!looks_at(world.time())) return;
-  next_check_ = world.time() + check_interval_;
+  const double dt = world.settings().dt;
+  if (!looks_at(world.time(), dt)) return;
+  next_check_ = next_grid_time(world.time(), check_interval_);
   const int n = world.particles().size();
   at_rest_ = n == 0 || world.kinetic_energy() / n < rest_energy_;
   if (!at_rest_) rest_since_ = -1.0;
   else if (rest_since_ < 0) rest_since_ = world.time();
-  done_ = (at_rest_ && world.time() - rest_since_ >= static_hold_) || world.time() >= max_time_;
+  done_ = (at_rest_ && world.time() - rest_since_ >= static_hold_) ||
+          world.time() >= max_time_ - 0.5 * dt;  // the step nearest max_time
 }
 
 std::string SettlingExperiment::status() const {

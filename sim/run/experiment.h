@@ -21,8 +21,10 @@ class Experiment {
   virtual bool done() const = 0;
   // Whether after_step at simulated time `time` looks at the world, i.e.
   // whether the run may end after that step (the run records the contact
-  // details of such steps for the final frame and analysis).
-  virtual bool looks_at(double time) const = 0;
+  // details of such steps for the final frame and analysis). A look falls on
+  // the step nearest its time: the clock is a sum of steps of dt (s), off
+  // the decimal grid by the rounding of that sum.
+  virtual bool looks_at(double time, double dt) const = 0;
   // One short phrase for progress lines ("draining, 120 over the outlet").
   virtual std::string status() const = 0;
   // Particles still over the outlet (the progress line shows it), or -1.
@@ -38,7 +40,7 @@ class CraterExperiment : public Experiment {
       : scene_(scene), protocol_(scene, criteria) {}
   void after_step(World& world) override { protocol_.after_step(world); }
   bool done() const override { return protocol_.done(); }
-  bool looks_at(double time) const override { return protocol_.looks_at(time); }
+  bool looks_at(double time, double dt) const override { return protocol_.looks_at(time, dt); }
   std::string status() const override;
   int remaining() const override { return protocol_.above_outlet(); }
   std::string state_json() const override { return protocol_.state_json(); }
@@ -62,7 +64,9 @@ class SettlingExperiment : public Experiment {
         static_hold_(static_hold), max_time_(max_time) {}
   void after_step(World& world) override;
   bool done() const override { return done_; }
-  bool looks_at(double time) const override { return !done_ && time + 1e-12 >= next_check_; }
+  bool looks_at(double time, double dt) const override {
+    return !done_ && time >= next_check_ - 0.5 * dt;
+  }
   std::string status() const override;
   std::string state_json() const override;
   void restore_state(const std::string& json) override;

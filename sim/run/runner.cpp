@@ -158,15 +158,23 @@ bool may_change_on_resume(const std::string& key) {
   return key == "run.max_time" || key == "run.threads" || key.rfind("output.", 0) == 0;
 }
 
-void check_unchanged(const std::string& saved_toml, const Config& now, const fs::path& run_dir) {
-  const Config saved = parse_config(saved_toml, (run_dir / "checkpoint.pgc").string());
+// The keys of `now` (other than those `skip` names) whose value differs from
+// `saved`'s, one line each.
+template <typename Skip>
+std::string differing_keys(const Config& saved, const Config& now, Skip skip) {
   std::string changed;
   for (const auto& [key, value] : now.values) {
-    if (may_change_on_resume(key)) continue;
+    if (skip(key)) continue;
     const auto it = saved.values.find(key);
     if (it == saved.values.end() || it->second == value) continue;
     changed += "\n  " + key + " = " + value_text(value) + ", the run was started with " + value_text(it->second);
   }
+  return changed;
+}
+
+void check_unchanged(const std::string& saved_toml, const Config& now, const fs::path& run_dir) {
+  const Config saved = parse_config(saved_toml, (run_dir / "checkpoint.pgc").string());
+  const std::string changed = differing_keys(saved, now, may_change_on_resume);
   if (changed.empty()) return;
   throw ConfigError((run_dir / "config.toml").string() + ": keys differ from the run's start:" + changed +
                     "\nexpected them unchanged (only run.max_time, run.threads and output.* may change on "
@@ -176,6 +184,17 @@ void check_unchanged(const std::string& saved_toml, const Config& now, const fs:
 }  // namespace
 
 Run Run::resume(const fs::path& run_dir) { return load(run_dir, false); }
+
+void Run::check_made_with(const Config& config, const fs::path& run_dir) {
+  const Config made = load_config((run_dir / "config.toml").string());
+  const std::string changed = differing_keys(made, config, [](const std::string& key) {
+    return key == "run.threads" || key.rfind("output.", 0) == 0;
+  });
+  if (changed.empty()) return;
+  throw ConfigError(run_dir.string() + ": holds a run made with other settings:" + changed +
+                    "\nexpected the settings asked for now (all but run.threads and output.*); remove "
+                    "the folder, or choose another output folder");
+}
 
 Run Run::open(const fs::path& run_dir) { return load(run_dir, true); }
 
@@ -206,7 +225,13 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
 
 std::string Run::run_state() const {
   nlohmann::json j;
-  j["config"] = to_toml(config_);  // what the run was started with: see check_unchanged
+  // What the run was started with (see check_unchanged), the keys that may
+  // change on resume at their defaults: the same run gives the same
+  // checkpoint with any number of threads.
+  Config started = config_;
+  for (const KeySpec& k : config_keys())
+    if (may_change_on_resume(k.key)) started.values[k.key] = k.default_value;
+  j["config"] = to_toml(started);
   j["experiment"] = experiment_->state_json();
   j["next_frame_time"] = next_frame_time_;
   j["frames"] = series_->frame_count();
@@ -222,7 +247,7 @@ void Run::write_frame() {
   series_->write_frame(*world_);
   const double interval = config_.real("output.frame_interval");
   // Frames sit on the grid k * interval of simulated time.
-  next_frame_time_ = (std::floor(world_->time() / interval + 1e-9) + 1.0) * interval;
+  next_frame_time_ = next_grid_time(world_->time(), interval);
 }
 
 Run::Stop Run::advance(const ProgressCallback& progress) {
@@ -248,7 +273,7 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
     // stops the run (the final frame). World::step advances its clock by
     // time() + dt, the same sum as `next`.
     const double next = w.time() + dt;
-    w.record_contact_details(frame_due(next) || experiment_->looks_at(next) || next >= hard_stop);
+    w.record_contact_details(frame_due(next) || experiment_->looks_at(next, dt) || next >= hard_stop);
     w.step();
     experiment_->after_step(w);
     if (experiment_->done()) break;  // the last frame, with the regions, is written below

@@ -49,6 +49,10 @@ class Run {
   static Run start(const Config& config, const std::filesystem::path& run_dir);
   // Continues from run_dir/checkpoint.pgc with run_dir/config.toml.
   static Run resume(const std::filesystem::path& run_dir);
+  // Throws ConfigError, naming the keys and both values, unless the run in
+  // run_dir was made with `config` in every key but run.threads and output.*
+  // (a sweep run again continues or keeps only its own runs).
+  static void check_made_with(const Config& config, const std::filesystem::path& run_dir);
   // The same state, for reading (analyze, render): the series as it lies on
   // disk, every listed frame kept (resume drops the frames written after the
   // checkpoint, which a killed run may have). Such a run cannot advance.

@@ -81,12 +81,17 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
 }
 
 SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
-                      const SweepSpec& spec, const fs::path& out, int parallel_runs, const SweepLog& log) {
+                      const SweepSpec& spec, const fs::path& out, int parallel_runs, const SweepLog& log,
+                      const SweepProgress& progress) {
   // Every configuration first: a rejected value writes nothing.
   std::vector<Config> configs;
   SweepResult result;
   for (const std::string& v : spec.values) {
     configs.push_back(load_config(config_path, overrides, {spec.key + "=" + v}));
+    for (std::size_t k = 0; k + 1 < configs.size(); ++k)
+      if (configs[k].values.at(spec.key) == configs.back().values.at(spec.key))
+        throw ConfigError("--vary " + spec.key + ": the values " + spec.values[k] + " and " + v +
+                          " are the same value; expected distinct values");
     if (parallel_runs > 1) configs.back().values["run.threads"] = std::int64_t{1};
     SweepRun r;
     r.value = v;
@@ -98,16 +103,28 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
   std::atomic<std::size_t> next{0};
   std::mutex m;
   std::exception_ptr failure;
+  auto progress_of = [&](const fs::path& dir) -> ProgressCallback {
+    if (!progress) return nullptr;
+    return [&, dir](const Progress& p) {
+      std::lock_guard<std::mutex> lock(m);
+      progress(dir, p);
+    };
+  };
   auto worker = [&]() {
     for (std::size_t k = next++; k < configs.size(); k = next++) {
       SweepRun& r = result.runs[k];
       try {
-        if (fs::exists(r.dir / "metrics.json")) {
+        // A run of an earlier sweep continues, if it was made with these
+        // settings: whether it finished is its checkpoint's to say (a
+        // metrics.json may come from `analyze` of an interrupted run).
+        const bool earlier = fs::exists(r.dir / "checkpoint.pgc");
+        if (earlier) Run::check_made_with(configs[k], r.dir);
+        Run run = earlier ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
+        if (run.experiment().done() && fs::exists(r.dir / "metrics.json")) {
           r.finished = true;
           r.status = "kept (already finished)";
         } else {
-          Run run = fs::exists(r.dir / "checkpoint.pgc") ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
-          if (run.advance() == Run::Stop::finished) {
+          if (run.advance(progress_of(r.dir)) == Run::Stop::finished) {
             analyze_run(run);
             r.finished = true;
           }

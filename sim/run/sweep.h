@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "run/config.h"
+#include "run/runner.h"
 
 namespace polygran {
 
@@ -39,12 +40,17 @@ struct SweepResult {
 };
 
 using SweepLog = std::function<void(const std::string&)>;
+// A run's progress, as Run::advance reports it, with the run's folder. Called
+// by one run at a time.
+using SweepProgress = std::function<void(const std::filesystem::path& run_dir, const Progress&)>;
 
 // Validates every configuration first (nothing is written if one is
-// rejected), then runs them and writes out/sweep.csv.
+// rejected), then runs them and writes out/sweep.csv. A run folder already
+// there (the sweep run again) must hold a run made with the same settings
+// (else ConfigError): it is continued, or kept if it had finished.
 SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
                       const SweepSpec& spec, const std::filesystem::path& out, int parallel_runs,
-                      const SweepLog& log);
+                      const SweepLog& log, const SweepProgress& progress = nullptr);
 
 // The folder name of one run of a sweep: key=value with '/' made safe.
 std::string sweep_run_name(const std::string& key, const std::string& value);

@@ -43,8 +43,9 @@ void DrainingProtocol::finish(DrainOutcome outcome) {
 }
 
 void DrainingProtocol::after_step(World& world) {
-  if (!looks_at(world.time())) return;
-  next_check_ = world.time() + criteria_.check_interval;
+  const double dt = world.settings().dt;
+  if (!looks_at(world.time(), dt)) return;
+  next_check_ = next_grid_time(world.time(), criteria_.check_interval);
   const double t = world.time();
   const int n = world.particles().size();
   const bool at_rest = n == 0 || world.kinetic_energy() / n < criteria_.rest_kinetic_energy;
@@ -63,7 +64,7 @@ void DrainingProtocol::after_step(World& world) {
 
   if (phase_ == DrainPhase::unclogging && below - below_at_clog_ >= criteria_.unclog_particles)
     flow_resumed_ = true;
-  if (t >= criteria_.max_time) {
+  if (t >= criteria_.max_time - 0.5 * dt) {  // the step nearest max_time
     if (phase_ == DrainPhase::unclogging)
       finish(flow_resumed_ ? DrainOutcome::unclogged : DrainOutcome::still_clogged);
     else
@@ -93,6 +94,7 @@ void DrainingProtocol::after_step(World& world) {
         } else {
           k_coh_before_ = world.settings().law.k_coh;
           world.settings().law.k_coh = 0.0;
+          world.set_forces_valid(false);  // the next step starts from forces without cohesion
           phase_ = DrainPhase::unclogging;
           rest_since_ = -1.0;
         }

@@ -42,8 +42,11 @@ class DrainingProtocol {
 
   // Called after every step; acts every check_interval.
   void after_step(World& world);
-  // Whether after_step at simulated time `time` acts (and may end the run).
-  bool looks_at(double time) const { return phase_ != DrainPhase::done && time + 1e-12 >= next_check_; }
+  // Whether after_step at simulated time `time` acts (and may end the run):
+  // on the step nearest each look's time (dt: the time step, s).
+  bool looks_at(double time, double dt) const {
+    return phase_ != DrainPhase::done && time >= next_check_ - 0.5 * dt;
+  }
   bool done() const { return phase_ == DrainPhase::done; }
 
   DrainPhase phase() const { return phase_; }

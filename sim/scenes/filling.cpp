@@ -50,8 +50,10 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   const std::int64_t limit = world.settings().max_particles;
   if (world.particles().size() + count > limit)
     throw std::length_error("filling: " + std::to_string(region.rows) + " rows of particles of diameter " +
-                            std::to_string(2 * r_max) + " m would hold " + std::to_string(count) +
-                            " particles, more than max_particles = " + std::to_string(limit) +
+                            std::to_string(2 * r_max) + " m would add " + std::to_string(count) +
+                            " particles to the " + std::to_string(world.particles().size()) + " there, " +
+                            std::to_string(world.particles().size() + count) +
+                            " in all, more than max_particles = " + std::to_string(limit) +
                             " (run.max_particles); expected a smaller box or filling, or a larger limit");
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int added = 0;

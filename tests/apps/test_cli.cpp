@@ -108,11 +108,17 @@ INSTANTIATE_TEST_SUITE_P(
                  {"pile.width", "holds no particle"}},
         // A size typed wrong (4.5e8 particles) is refused before it fills the memory.
         BadInput{"crater_far_too_large", "[crater]\nbox_width = 1e5\nfill_height = 5e3\n",
-                 {"crater_far_too_large.toml", "would hold", "more than max_particles = 2000000 (run.max_particles)",
+                 {"crater_far_too_large.toml", "would add", "more than max_particles = 2000000 (run.max_particles)",
                   "crater.box_width = 100000.0 at ", "crater_far_too_large.toml:2"}},
         BadInput{"hopper_above_a_lowered_limit",
                  "[run]\nscene = \"hopper\"\nmax_particles = 100\n[hopper]\nfill_height = 20\n",
-                 {"hopper_above_a_lowered_limit.toml", "more than max_particles = 100"}}),
+                 {"hopper_above_a_lowered_limit.toml", "more than max_particles = 100"}},
+        BadInput{"free_bodies_in_a_crater", "[[free.particle]]\ncorners = 6\nradius = 1e-3\ncentre = [0.0, 0.0]\n",
+                 {"[[free.particle]] and [[free.wall]] tables are read by run.scene = \"free\" only",
+                  "run.scene is \"crater\""}},
+        // The protocol ends a run at its first look after run.max_time: it must look before.
+        BadInput{"check_interval_beyond_max_time", "[run]\nmax_time = 0.01\n[protocol]\ncheck_interval = 1.0\n",
+                 {"protocol.check_interval", "1.0", "longer than run.max_time = 0.01"}}),
     [](const ::testing::TestParamInfo<BadInput>& i) { return std::string(i.param.name); });
 
 // Exit codes (README.md): 0 success and --help, 2 any usage or input error,
@@ -265,6 +271,19 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
     EXPECT_FALSE(fs::exists(broken / "figures" / "crater.png"));
   }
 
+  // The same interrupted run as one of a sweep's, analysed meanwhile (which
+  // writes a metrics.json): the sweep run again continues it to the end.
+  const fs::path sweep = scratch("sweep_of_interrupted");
+  fs::create_directories(sweep);
+  fs::copy(broken, sweep / "law.k_coh=0", fs::copy_options::recursive);
+  ASSERT_EQ(polygran("analyze " + quote((sweep / "law.k_coh=0").string())).exit_code, 0);
+  const Result continued =
+      polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0 --out " + quote(sweep.string()));
+  ASSERT_EQ(continued.exit_code, 0) << continued.output;
+  EXPECT_EQ(continued.output.find("kept (already finished)"), std::string::npos) << continued.output;
+  EXPECT_EQ(read(sweep / "law.k_coh=0" / "checkpoint.pgc"), read(straight / "checkpoint.pgc"))
+      << "the sweep did not continue the interrupted run to its end";
+
   const Result resumed = polygran("resume " + quote(broken.string()));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_EQ(read(broken / "checkpoint.pgc"), read(straight / "checkpoint.pgc"))
@@ -276,8 +295,10 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
 TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   const fs::path cfg = write_config("tiny_sweep", kTiny);
   const fs::path out = scratch("sweep");
-  const Result r = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " + quote(out.string()));
+  const Result r = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " + quote(out.string()) +
+                            " --set output.progress_interval=0.05");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("law.k_coh=0: t = "), std::string::npos) << "each run's progress, named\n" << r.output;
   EXPECT_TRUE(fs::exists(out / "law.k_coh=0" / "metrics.json"));
   EXPECT_TRUE(fs::exists(out / "law.k_coh=2e3" / "metrics.json"));
   std::istringstream table(read(out / "sweep.csv"));
@@ -288,6 +309,24 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   int rows = 0;
   while (std::getline(table, row)) ++rows;
   EXPECT_EQ(rows, 2);
+  // Run again: its finished runs are kept, each named so, and the table is the same.
+  const std::string first_table = read(out / "sweep.csv");
+  const Result again = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " + quote(out.string()));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("law.k_coh=0: kept (already finished)"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("law.k_coh=2e3: kept (already finished)"), std::string::npos) << again.output;
+  EXPECT_EQ(read(out / "sweep.csv"), first_table);
+  // Run again with other settings: refused, naming the key, the runs untouched.
+  const std::string run_config = read(out / "law.k_coh=0" / "config.toml");
+  const Result other = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " +
+                                quote(out.string()) + " --set law.mu=0.1");
+  EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_NE(other.output.find("law.mu = 0.1, the run was started with 0.6"), std::string::npos) << other.output;
+  EXPECT_EQ(read(out / "law.k_coh=0" / "config.toml"), run_config);
+  if (polygran("render --help").exit_code == 0) {  // built with the vis layer
+    const Result render = polygran("render " + quote(out.string()) + " --what crater");
+    EXPECT_EQ(render.exit_code, 2) << "a sweep folder's plots take no --what\n" << render.output;
+  }
   // A bad value is refused before any run starts.
   const fs::path out2 = scratch("sweep_bad");
   const Result bad = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,-5 --out " + quote(out2.string()));
@@ -298,6 +337,56 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_NE(twice.exit_code, 0);
   EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
   EXPECT_FALSE(fs::exists(out2));
+}
+
+// The same configuration gives the same files, byte for byte, on one thread
+// and on two: the checkpoint, the series and the metrics.
+TEST(Cli, OneAndTwoThreadsWriteTheSameFiles) {
+  const fs::path cfg = write_config("tiny_threads", kTiny);
+  const fs::path one = scratch("threads_1"), two = scratch("threads_2");
+  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --set run.threads=1 --out " + quote(one.string())).exit_code, 0);
+  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --set run.threads=2 --out " + quote(two.string())).exit_code, 0);
+  for (const char* file : {"checkpoint.pgc", "series.pvd", "metrics.json", "frames/particles_000010.vtp"})
+    EXPECT_EQ(read(one / file), read(two / file)) << file;
+  // Numbers that read as the same value are one value of a sweep.
+  const Result same = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,0.0 --out " +
+                               quote(scratch("sweep_same_value").string()));
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+  EXPECT_NE(same.output.find("the values 0 and 0.0 are the same value"), std::string::npos) << same.output;
+  // A pile's frames are not measured as a crater's: a usage error.
+  const fs::path pile = write_config("tiny_pile_analyze",
+                                     "[run]\nscene = \"pile\"\nmax_time = 0.002\n[pile]\nwidth = 6\nrows = 1\n"
+                                     "[output]\nfigures = false\n");
+  const fs::path pile_out = scratch("pile_analyze");
+  ASSERT_EQ(polygran("run " + quote(pile.string()) + " --out " + quote(pile_out.string())).exit_code, 0);
+  const Result frame = polygran("analyze " + quote(pile_out.string()) + " --frame -1");
+  EXPECT_EQ(frame.exit_code, 2) << frame.output;
+  EXPECT_NE(frame.output.find("this run is a pile"), std::string::npos) << frame.output;
+}
+
+// A figure a run cannot have, asked for by name, is a usage error (2), and
+// a damaged frame file an error naming it (1); neither leaves a figures folder.
+TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
+  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  const fs::path cfg = write_config("tiny_pile_render",
+                                    "[run]\nscene = \"pile\"\nmax_time = 0.01\n[pile]\nwidth = 6\nrows = 1\n"
+                                    "[output]\nframe_interval = 0.005\nfigures = false\n");
+  const fs::path out = scratch("pile_render");
+  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(out.string())).exit_code, 0);
+  for (const char* kind : {"crater", "clogging", "outflow", "\"\""}) {
+    const Result r = polygran("render " + quote(out.string()) + " --what " + kind);
+    EXPECT_EQ(r.exit_code, 2) << kind << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out / "figures")) << kind;
+  }
+  const fs::path frame = out / "frames" / "particles_000001.vtp";
+  const std::string bytes = read(frame);
+  std::ofstream(frame, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  const Result r = polygran("render " + quote(out.string()) + " --what layers --frame 1");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("particles_000001.vtp: not a readable VTK XML PolyData file (truncated or corrupted"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "figures"));
 }
 
 // A run of a sweep that fails (a time step far too large blows it up) is

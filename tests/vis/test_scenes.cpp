@@ -560,6 +560,7 @@ FrameData crater_frame() {
       a.y = b.y = (row + 0.5) * 1.05e-3;
       a.region = 1;
       b.region = 2;
+      a.contacts = b.contacts = 4;  // resting in the heaps (a grain touching nothing is in flight)
       a.layer = b.layer = row / 2;
       ps.push_back(a);
       ps.push_back(b);
@@ -570,6 +571,7 @@ FrameData crater_frame() {
       c.x = (i - 0.5 * (9 - 2 * row)) * 1.05e-3;
       c.y = -12e-3 + (row + 0.5) * 1.05e-3;
       c.region = 3;
+      c.contacts = 4;
       ps.push_back(c);
     }
   FrameData f;

@@ -323,5 +323,35 @@ TEST(MeasureCrater, TriangularSlopesAndHeapGiveTheirAngles) {
   EXPECT_THROW(measure_crater(PolygonSoup().view(), {}, g), std::invalid_argument);
 }
 
+// A grain falling through the outlet onto heap C touches nothing: with a
+// run's contacts it is in flight, labelled C but not part of the heap, and
+// the heap's height, peak and angle are those without it. Bare outlines
+// (the option off) would put the peak at the falling grain.
+TEST(MeasureCrater, AGrainInFlightRaisesNoOutlineBin) {
+  const CraterGeometry g = test_crater();
+  const double d = 0.004, w = 0.5 * d;
+  const double Lc = 20.5 * w, Hc = Lc * std::tan(deg2rad(25));
+  PolygonSoup heap;
+  heap.add(test::heap_triangle(0.1 + 0.5 * w, g.y_collect, Lc, Lc, Hc));
+  const std::vector<ContactSample> on_floor = {{0, -1, 0.05 * d, 2e-4 * d * d}};
+  PolygonSoup falling = heap;
+  const int grain = falling.add(test::square(Vec2(0.1 - 3 * w, g.y_collect + Hc + 4 * d), d));
+  CraterAnalysisOptions o;
+  o.diameter = d;
+  o.outlines_skip_grains_in_flight = true;
+  const CraterMeasurements alone = measure_crater(heap.view(), on_floor, g, o);
+  const CraterMeasurements with = measure_crater(falling.view(), on_floor, g, o);
+  EXPECT_EQ(with.labels[grain], kRegionC);
+  EXPECT_EQ(with.coordination.C.particles, 2);
+  EXPECT_EQ(with.coordination.C.rattler_fraction, 0.5);
+  EXPECT_EQ(with.heap_C.height, alone.heap_C.height);
+  EXPECT_EQ(with.heap_C.x_peak, alone.heap_C.x_peak);
+  EXPECT_EQ(with.heap_C.angle, alone.heap_C.angle);
+  EXPECT_NEAR(alone.heap_C.height, Hc, 1e-12);
+  o.outlines_skip_grains_in_flight = false;
+  const CraterMeasurements bare = measure_crater(falling.view(), on_floor, g, o);
+  EXPECT_NEAR(bare.heap_C.height, Hc + 4.5 * d, 1e-12);
+}
+
 }  // namespace
 }  // namespace polygran::analysis

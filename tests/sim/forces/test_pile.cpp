@@ -3,6 +3,12 @@
 // are reported.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "../../support/test_scenes.h"
 #include "core/state_hash.h"
 #include "core/world.h"
@@ -70,7 +76,7 @@ TEST(ParticleLimit, IsRefusedBeforeAnyParticleBeyondItIsAdded) {
     fill_rows(w, spec, FillRegion{0.0, 5.3e-3, 0.01, 6, 2}, rng);  // 30 more: 45
     FAIL() << "expected std::length_error";
   } catch (const std::length_error& e) {
-    EXPECT_NE(std::string(e.what()).find("would hold 30 particles, more than max_particles = 40"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("would add 30 particles to the 15 there, 45 in all, more than max_particles = 40"), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(w.particles().size(), 15);
@@ -120,6 +126,57 @@ TEST_P(NeighbourSkin, LeavesTheTrajectoryUnchanged) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, NeighbourSkin, ::testing::Values(1, 2),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::to_string(p.param) + "_threads";
+                         });
+
+// Each tangential spring is the integral of v_t dt since its contact began:
+// evaluating a configuration again, with no time passing (the draining
+// crater does when it switches its stopper off), must leave every spring
+// that is not at the Coulomb limit as it was, put every other one on the
+// limit, and give the same state when done twice. (Not the same trajectory
+// as no re-evaluation: a step evaluates at the half-step velocities, a
+// re-evaluation after it at the full-step ones, which changes the damping.)
+class TangentialSprings : public ::testing::TestWithParam<int> {};
+
+TEST_P(TangentialSprings, AreNotLoadedWhenAStateIsEvaluatedAgain) {
+  World w = small_pile(3, GetParam(), 2e4);
+  for (int k = 0; k < 8000; ++k) w.step();  // the rows land (from step 2000 on) and load their springs
+  const std::vector<Contact> earlier = w.contacts().items;
+  w.step();
+  const std::vector<Contact> pairs = w.contacts().items, on_walls = w.wall_contacts().items;
+  int moving = 0;  // springs the last step loaded: a spurious load would show
+  for (std::size_t k = 0; k < std::min(earlier.size(), pairs.size()); ++k)
+    moving += pairs[k].i == earlier[k].i && pairs[k].j == earlier[k].j &&
+              pairs[k].spring != earlier[k].spring;
+  ASSERT_GT(moving, 10) << "the test needs springs that a step loads";
+
+  w.compute_forces();
+  int kept = 0;
+  for (const auto& [now, old] :
+       {std::pair{&w.contacts(), &pairs}, std::pair{&w.wall_contacts(), &on_walls}}) {
+    ASSERT_EQ(now->items.size(), old->size()) << "the same positions have the same contacts";
+    for (std::size_t k = 0; k < old->size(); ++k) {
+      const Contact& c = now->items[k];
+      const ContactDetail& d = now->details[k];
+      ASSERT_EQ(c.i, (*old)[k].i);
+      ASSERT_EQ(c.j, (*old)[k].j);
+      if (d.sliding) {
+        EXPECT_EQ(std::abs(c.spring), w.settings().law.mu * d.normal_force) << "contact " << k;
+      } else {
+        EXPECT_EQ(c.spring, (*old)[k].spring) << "contact " << k << " (" << c.i << ", " << c.j << ")";
+        ++kept;
+      }
+      EXPECT_EQ(c.start_time, (*old)[k].start_time);
+    }
+  }
+  EXPECT_GT(kept, 10);
+  const std::uint64_t once = state_hash(w);
+  w.compute_forces();
+  EXPECT_EQ(state_hash(w), once) << "a second evaluation of the same state changed it";
+}
+
+INSTANTIATE_TEST_SUITE_P(Threads, TangentialSprings, ::testing::Values(1, 2),
                          [](const ::testing::TestParamInfo<int>& p) {
                            return std::to_string(p.param) + "_threads";
                          });

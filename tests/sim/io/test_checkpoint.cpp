@@ -132,9 +132,13 @@ TEST_P(ResumeEqualsUninterrupted, BitForBit) {
   WorldSettings fresh;
   fresh.threads = threads.after;
   fresh.law.k_coh = 123.0;  // replaced by the checkpoint's settings
+  fresh.neighbour_skin = 0.5;  // how the resumed World computes: its own
+  fresh.max_particles = 1000;
   World resumed(fresh);
   EXPECT_EQ(load_checkpoint(file, resumed), "{\"frames\": 7}");
   EXPECT_EQ(resumed.settings().threads, threads.after);
+  EXPECT_EQ(resumed.settings().neighbour_skin, 0.5);
+  EXPECT_EQ(resumed.settings().max_particles, 1000);
   EXPECT_EQ(resumed.settings().law.k_coh, 5e4);
   EXPECT_EQ(resumed.step_count(), n / 2 + 1);
   for (int s = n / 2 + 1; s < n; ++s) resumed.step();
@@ -187,8 +191,17 @@ TEST(Checkpoint, ResumeBeforeTheFirstStepEqualsUninterrupted) {
 TEST(Checkpoint, RoundTripKeepsEveryFieldAndTheRunState) {
   const fs::path file = scratch_dir() / "checkpoint.pgc";
   World a = test::make_pile({6, 4, 2e4, 1});
-  a.settings().law.mu = 0.45;
-  a.settings().law.force_point = ForcePoint::overlap_centroid;
+  // Every field of the model away from its default.
+  ContactLaw& law = a.settings().law;
+  law.youngs_modulus = 2e7;
+  law.normal_damping = 0.7;
+  law.mu = 0.45;
+  law.tangential_stiffness_ratio = 0.4;
+  law.tangential_damping = 0.8;
+  law.force_point = ForcePoint::overlap_centroid;
+  law.damping_couple = true;
+  a.settings().limits.max_overlap_fraction = 0.3;
+  a.settings().limits.max_speed = 50.0;
   a.settings().gravity = Vec2(0.1, -9.0);
   for (int s = 0; s < 1200; ++s) a.step();
   a.set_wall_active(1, false);
@@ -198,10 +211,17 @@ TEST(Checkpoint, RoundTripKeepsEveryFieldAndTheRunState) {
   EXPECT_FALSE(fs::exists(file.string() + ".tmp"));
   const Checkpoint c = read_checkpoint(file);
   EXPECT_EQ(c.run_state, blob);
-  EXPECT_EQ(c.settings.law.mu, 0.45);
-  EXPECT_EQ(c.settings.law.force_point, ForcePoint::overlap_centroid);
-  EXPECT_EQ(c.settings.gravity, Vec2(0.1, -9.0));
+  EXPECT_EQ(c.settings.law.youngs_modulus, 2e7);
+  EXPECT_EQ(c.settings.law.normal_damping, 0.7);
   EXPECT_EQ(c.settings.law.k_coh, 2e4);
+  EXPECT_EQ(c.settings.law.mu, 0.45);
+  EXPECT_EQ(c.settings.law.tangential_stiffness_ratio, 0.4);
+  EXPECT_EQ(c.settings.law.tangential_damping, 0.8);
+  EXPECT_EQ(c.settings.law.force_point, ForcePoint::overlap_centroid);
+  EXPECT_TRUE(c.settings.law.damping_couple);
+  EXPECT_EQ(c.settings.limits.max_overlap_fraction, 0.3);
+  EXPECT_EQ(c.settings.limits.max_speed, 50.0);
+  EXPECT_EQ(c.settings.gravity, Vec2(0.1, -9.0));
   EXPECT_EQ(c.settings.dt, 2e-6);
   EXPECT_FALSE(c.forces_valid);  // set_wall_active invalidates the forces
   EXPECT_FALSE(c.walls[1].active);

@@ -124,6 +124,40 @@ TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
   EXPECT_EQ(value_of(m, "discharged"), 0.0);
 }
 
+// The clock is a sum of steps of dt, which falls off the decimal grid by its
+// rounding (0.8 s of 2e-6 s steps sums to 0.79999999999243): the run still
+// ends on the step nearest run.max_time, with its frames every
+// frame_interval and no extra frame a step after the last. Both experiments:
+// the settling of a pile and the crater, here stopped while it settles.
+class TimeLimit : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TimeLimit, EndsOnTheStepNearestItWithFramesOnTheirGrid) {
+  const bool pile = GetParam() == "pile";
+  const Config c =
+      pile ? parse_config("", "pile to its limit",
+                          {"run.scene=pile", "pile.width=6", "pile.rows=1", "run.max_time=0.8",
+                           "output.frame_interval=0.02", "protocol.static_hold=10", "output.figures=false"})
+           : tiny_crater({"run.max_time=0.8", "output.frame_interval=0.02", "protocol.settle_hold=10",
+                          "protocol.max_settle_time=10", "output.figures=false"});
+  const auto dir = std::filesystem::temp_directory_path() / ("polygran_time_limit_" + GetParam() + "_" +
+                                                            std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  polygran::Run run = polygran::Run::start(c, dir);
+  ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
+  EXPECT_EQ(run.world().step_count(), 400000);
+  const std::vector<double>& times = run.series().frame_times();
+  ASSERT_EQ(times.size(), 41u);
+  for (std::size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(times[k], 0.02 * k, 1e-6) << "frame " << k;
+  const analysis::MetricList m = analyze_run(run);
+  EXPECT_EQ(value_of(m, "steps"), 400000.0);
+  if (!pile) {
+    EXPECT_EQ(value_of(m, "time_limit_reached"), true);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Experiments, TimeLimit, ::testing::Values("pile", "crater"));
+
 // A pile's contact statistics carry the crater's key names.
 TEST(FrameAnalysis, APilesContactStatisticsUseTheCratersKeyNames) {
   const analysis::MetricList m = metrics_of_finished_run(
@@ -227,7 +261,7 @@ TEST(FrameAnalysis, ResumeRefusesAConfigurationThatDiffersFromTheRunsStart) {
   write_with("max_time = 0.01", "max_time = 0.02");
   polygran::Run resumed = polygran::Run::resume(dir);
   ASSERT_EQ(resumed.advance(), polygran::Run::Stop::finished);
-  EXPECT_GE(resumed.world().time(), 0.02);
+  EXPECT_NEAR(resumed.world().time(), 0.02, 0.5 * resumed.world().settings().dt);  // on to the new limit
   fs::remove_all(dir);
 }
 
