@@ -121,7 +121,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   CLI::App* run = app.add_subcommand("run", "Simulate a configuration, then analyse and render it");
   run->add_option("config", config_path, "Configuration file (TOML)")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "Run folder (default: runs/<config name>)");
+  // An empty --out would fall back to the default folder unseen.
+  const CLI::Validator non_empty(
+      [](std::string& s) { return s.empty() ? std::string("expected a folder, found an empty name") : std::string(); },
+      "FOLDER");
+  run->add_option("--out", out_dir, "Run folder (default: runs/<config name>)")->check(non_empty);
   run->add_option("--set", sets, "Override a key: --set law.k_coh=2e5 (repeatable)");
 
   std::string resume_dir;
@@ -134,7 +138,7 @@ int main(int argc, char** argv) {
   CLI::App* sweep = app.add_subcommand("sweep", "One run per value of a key, and one table of all metrics");
   sweep->add_option("config", sweep_config, "Configuration file (TOML)")->required()->check(CLI::ExistingFile);
   sweep->add_option("--vary", vary, "key=v1,v2,... e.g. law.k_coh=0,1e5,2e5")->required();
-  sweep->add_option("--out", sweep_out, "Sweep folder (default: runs/<config name>-sweep)");
+  sweep->add_option("--out", sweep_out, "Sweep folder (default: runs/<config name>-sweep)")->check(non_empty);
   sweep->add_option("--set", sweep_sets, "Override a key for every run (repeatable)");
   sweep->add_option("--parallel", parallel_runs, "Runs side by side (default 0: the number of cores)")
       ->check(CLI::NonNegativeNumber);
@@ -267,6 +271,16 @@ int main(int argc, char** argv) {
     }
     if (*resume) {
       Run r = Run::resume(resume_dir);
+      // A protocol that ended at the time limit has ended: a longer
+      // run.max_time would be silently ignored, not honoured.
+      const double max_time = r.config().real("run.max_time");
+      if (r.experiment().ended_at_time_limit() && r.world().time() < max_time - 0.5 * r.world().settings().dt) {
+        std::ostringstream m;
+        m << resume_dir << ": the run finished at its time limit, t = " << r.world().time() << " s, and run.max_time = "
+          << max_time << " s in config.toml cannot continue it (its protocol has ended); expected the limit it ran "
+          << "to, or a new run with the longer run.max_time";
+        throw UsageError(m.str());
+      }
       std::cout << "resuming " << resume_dir << " at t = " << r.world().time() << " s\n";
       return finish(r, r.advance(progress_printer()));
     }

@@ -394,9 +394,14 @@ void apply_override(Config& c, const std::string& assignment, const std::string&
     throw ConfigError(option + " " + assignment + ": expected key=value, e.g. law.k_coh=2e5");
   const std::string key = assignment.substr(0, eq);
   const KeySpec* spec = find_key(key);
-  if (!spec)
+  if (!spec) {
+    for (const KeySpec& k : config_keys())
+      if (k.key.rfind(key + ".", 0) == 0)
+        throw ConfigError(option + " " + assignment + ": '" + key + "' is a table, not a key; expected one of "
+                          "its keys, e.g. '" + k.key + "' (polygran keys lists them)");
     throw ConfigError(option + " " + assignment + ": unknown key '" + key + "'; did you mean '" +
                       nearest_key(key) + "'?");
+  }
   std::string value = assignment.substr(eq + 1);
   // A bare word for a text key is taken as that string.
   if (spec->type == KeyType::text && (value.empty() || value.front() != '"')) value = "\"" + value + "\"";
@@ -407,6 +412,9 @@ void apply_override(Config& c, const std::string& assignment, const std::string&
     throw ConfigError(option + " " + assignment + ": the value is not valid TOML (" +
                       std::string(e.description()) + "); expected " + type_name(spec->type));
   }
+  if (t.size() != 1)  // e.g. "5\nrun.seed=3": a second assignment after a line break
+    throw ConfigError(option + " " + assignment + ": the value holds more than one TOML assignment; expected one " +
+                      type_name(spec->type));
   c.values[key] = convert(*spec, *t.get("v"), option + " " + assignment);
   c.origin[key] = option + " " + assignment;
 }

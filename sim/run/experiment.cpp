@@ -24,17 +24,18 @@ void SettlingExperiment::after_step(World& world) {
   at_rest_ = n == 0 || world.kinetic_energy() / n < rest_energy_;
   if (!at_rest_) rest_since_ = -1.0;
   else if (rest_since_ < 0) rest_since_ = world.time();
-  done_ = (at_rest_ && world.time() - rest_since_ >= static_hold_) ||
-          world.time() >= max_time_ - 0.5 * dt;  // the step nearest max_time
+  const bool held = at_rest_ && world.time() - rest_since_ >= static_hold_;
+  time_limit_ = !held && world.time() >= max_time_ - 0.5 * dt;  // the step nearest max_time
+  done_ = held || time_limit_;
 }
 
 std::string SettlingExperiment::status() const {
-  return done_ ? (at_rest_ ? "done (at rest)" : "done (time limit)") : (at_rest_ ? "at rest" : "settling");
+  return done_ ? (time_limit_ ? "done (time limit)" : "done (at rest)") : (at_rest_ ? "at rest" : "settling");
 }
 
 std::string SettlingExperiment::state_json() const {
   return nlohmann::json{{"next_check", next_check_}, {"rest_since", rest_since_},
-                        {"at_rest", at_rest_}, {"done", done_}}
+                        {"at_rest", at_rest_}, {"done", done_}, {"time_limit", time_limit_}}
       .dump();
 }
 
@@ -44,6 +45,7 @@ void SettlingExperiment::restore_state(const std::string& text) {
   rest_since_ = j.at("rest_since").get<double>();
   at_rest_ = j.at("at_rest").get<bool>();
   done_ = j.at("done").get<bool>();
+  time_limit_ = j.at("time_limit").get<bool>();
 }
 
 }  // namespace polygran

@@ -19,6 +19,9 @@ class Experiment {
   virtual ~Experiment() = default;
   virtual void after_step(World& world) = 0;
   virtual bool done() const = 0;
+  // Done because run.max_time was reached (not by the experiment's own end:
+  // at rest, drained, clogged).
+  virtual bool ended_at_time_limit() const = 0;
   // Whether after_step at simulated time `time` looks at the world, i.e.
   // whether the run may end after that step (the run records the contact
   // details of such steps for the final frame and analysis). A look falls on
@@ -40,6 +43,10 @@ class CraterExperiment : public Experiment {
       : scene_(scene), protocol_(scene, criteria) {}
   void after_step(World& world) override { protocol_.after_step(world); }
   bool done() const override { return protocol_.done(); }
+  bool ended_at_time_limit() const override {
+    const DrainOutcome o = protocol_.outcome();
+    return o == DrainOutcome::time_limit || o == DrainOutcome::unclogged || o == DrainOutcome::still_clogged;
+  }
   bool looks_at(double time, double dt) const override { return protocol_.looks_at(time, dt); }
   std::string status() const override;
   int remaining() const override { return protocol_.above_outlet(); }
@@ -64,6 +71,7 @@ class SettlingExperiment : public Experiment {
         static_hold_(static_hold), max_time_(max_time) {}
   void after_step(World& world) override;
   bool done() const override { return done_; }
+  bool ended_at_time_limit() const override { return done_ && time_limit_; }
   bool looks_at(double time, double dt) const override {
     return !done_ && time >= next_check_ - 0.5 * dt;
   }
@@ -75,7 +83,7 @@ class SettlingExperiment : public Experiment {
  private:
   double check_interval_, rest_energy_, static_hold_, max_time_;
   double next_check_ = 0.0, rest_since_ = -1.0;
-  bool at_rest_ = false, done_ = false;
+  bool at_rest_ = false, done_ = false, time_limit_ = false;
 };
 
 }  // namespace polygran

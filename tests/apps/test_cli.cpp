@@ -157,7 +157,8 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"unknown_option", "run {config} --no-such-option", "", {"--no-such-option"}},
         UsageCase{"run_folder_does_not_exist", "analyze {missing}", "", {"Directory does not exist"}},
         UsageCase{"bad_config_key", "run {config} --out {out}", "[law]\nfriction = 0.5\n", {"law.friction", "did you mean"}},
-        UsageCase{"bad_set", "run {config} --set law.k_coh --out {out}", "", {"--set law.k_coh", "expected key=value"}}),
+        UsageCase{"bad_set", "run {config} --set law.k_coh --out {out}", "", {"--set law.k_coh", "expected key=value"}},
+        UsageCase{"empty_out", "run {config} --out ''", "", {"--out", "empty name"}}),
     [](const ::testing::TestParamInfo<UsageCase>& i) { return std::string(i.param.name); });
 
 TEST(Cli, HelpExitsWithZero) {
@@ -362,6 +363,16 @@ TEST(Cli, OneAndTwoThreadsWriteTheSameFiles) {
   const Result frame = polygran("analyze " + quote(pile_out.string()) + " --frame -1");
   EXPECT_EQ(frame.exit_code, 2) << frame.output;
   EXPECT_NE(frame.output.find("this run is a pile"), std::string::npos) << frame.output;
+  // It ended at its time limit: a longer limit written into its config.toml
+  // cannot continue it, and says so instead of finishing at once.
+  std::string toml = read(pile_out / "config.toml");
+  const auto at = toml.find("max_time = 0.002");
+  ASSERT_NE(at, std::string::npos) << toml;
+  toml.replace(at, 16, "max_time = 0.004");
+  std::ofstream(pile_out / "config.toml") << toml;
+  const Result longer = polygran("resume " + quote(pile_out.string()));
+  EXPECT_EQ(longer.exit_code, 2) << longer.output;
+  EXPECT_NE(longer.output.find("finished at its time limit"), std::string::npos) << longer.output;
 }
 
 // A figure a run cannot have, asked for by name, is a usage error (2), and

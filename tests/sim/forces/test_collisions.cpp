@@ -1,5 +1,6 @@
 // Binary collisions: energy conservation without dissipation, and the
-// coefficient of restitution as a function of the normal damping.
+// coefficient of restitution as a function of the normal damping, against
+// the damped oscillator's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +19,7 @@ struct Collision {
   double restitution;        // -(relative velocity after) / (before), along the line
   double max_stiffness;      // max over the contact of Y l / l_c (N/m)
   double reduced_mass;       // kg
+  double mean_length_ratio;  // contact_length / l_c, averaged over the contact's steps
   int steps;
 };
 
@@ -40,7 +42,8 @@ Collision head_on(int n, double v, const ContactLaw& law) {
   c.max_stiffness = 0.0;
   c.reduced_mass = 0.5 * w.particles().mass[0];
   bool touched = false;
-  int steps = 0;
+  int steps = 0, contact_steps = 0;
+  double length_ratio_sum = 0.0;
   for (; steps < 200000; ++steps) {
     w.step();
     if (w.contacts().size() > 0) {
@@ -51,12 +54,15 @@ Collision head_on(int n, double v, const ContactLaw& law) {
       const double l_c = 4 * r_i * r_j / (r_i + r_j);
       const double contact_length = w.contacts().details[0].contact_length;
       c.max_stiffness = std::max(c.max_stiffness, law.youngs_modulus * contact_length / l_c);
+      length_ratio_sum += contact_length / l_c;
+      ++contact_steps;
     } else if (touched) {
       break;
     }
   }
   EXPECT_TRUE(touched);
   c.steps = steps;
+  c.mean_length_ratio = contact_steps > 0 ? length_ratio_sum / contact_steps : 0.0;
   c.e_after = w.kinetic_energy();
   const double v_rel_after = w.particles().velocity[1].x() - w.particles().velocity[0].x();
   c.restitution = v_rel_after / (2.0 * v);
@@ -104,6 +110,54 @@ TEST(DampedCollision, RestitutionFallsMonotonicallyAsDampingGrows) {
   EXPECT_LT(e.back(), 0.5);
   EXPECT_GE(e.back(), 0.0);
 }
+
+// Face on, the overlap is a thin strip, A = l delta: the elastic force is a
+// linear spring k = Y l / l_c and the damping a linear dashpot
+// c = gamma_n sqrt(Y m_red) l / l_c, so the collision is a damped oscillator
+// of zeta = beta / omega_0 = (gamma_n / 2) sqrt(l / l_c). Since the damping
+// may not pull, the contact ends where the force m (omega_0^2 x + 2 beta x')
+// first vanishes, at omega t_c = pi - atan2(2 beta omega, omega^2 - beta^2)
+// (omega^2 = omega_0^2 - beta^2), with the relative velocity
+// x'(t_c) = -v0 e^{-beta t_c} (cos omega t_c - (beta / omega) sin omega t_c):
+// the restitution of the linear dashpot with the force criterion
+// (Schwager & Poeschel, Phys. Rev. E 75, 051304, 2007). Slow impacts keep the
+// strip thin (l changes by a fraction of a per cent); the restitution is
+// then that of the oscillator and does not depend on the impact speed. The
+// time step bounds the agreement: the damping force jumps to c v0 at the
+// first touch and falls to zero at the end, each within a step at a phase the
+// impact sets, which moves the final velocity by up to about beta dt v0
+// (measured: 0.5-0.7 beta dt, alternating with the phase, 2e-6 s steps).
+struct DampedCase {
+  double gamma_n;
+  double speed;  // m/s, each particle
+};
+
+class DashpotRestitution : public ::testing::TestWithParam<DampedCase> {};
+
+TEST_P(DashpotRestitution, IsThatOfTheLinearDashpotEndingAtZeroForce) {
+  const DampedCase& dc = GetParam();
+  ContactLaw law = testing::elastic_only();
+  law.normal_damping = dc.gamma_n;
+  const Collision c = head_on(15, dc.speed, law);
+  const double zeta = 0.5 * dc.gamma_n * std::sqrt(c.mean_length_ratio);
+  ASSERT_LT(zeta, 1.0 / std::sqrt(2.0)) << "the closed form below is for the underdamped contact";
+  const double omega_ratio = std::sqrt(1.0 - zeta * zeta);  // omega / omega_0
+  const double b = zeta / omega_ratio;                      // beta / omega
+  const double phase = M_PI - std::atan2(2.0 * b, 1.0 - b * b);  // omega t_c
+  const double expected = std::exp(-b * phase) * std::abs(std::cos(phase) - b * std::sin(phase));
+  const double beta_dt = zeta * std::sqrt(c.max_stiffness / c.reduced_mass) * 2e-6;
+  EXPECT_NEAR(c.restitution, expected, beta_dt) << "zeta " << zeta << ", l / l_c " << c.mean_length_ratio;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, DashpotRestitution,
+                         ::testing::Values(DampedCase{0.3, 0.001}, DampedCase{0.3, 0.02}, DampedCase{1.0, 0.001},
+                                           DampedCase{1.0, 0.005}, DampedCase{1.0, 0.02}, DampedCase{2.0, 0.001},
+                                           DampedCase{2.0, 0.02}, DampedCase{2.5, 0.005}),
+                         [](const ::testing::TestParamInfo<DampedCase>& p) {
+                           const int g = static_cast<int>(std::lround(10 * p.param.gamma_n));
+                           const int v = static_cast<int>(std::lround(1e6 * p.param.speed));
+                           return "gamma_" + std::to_string(g) + "_tenths_at_" + std::to_string(v) + "_um_per_s";
+                         });
 
 }  // namespace
 }  // namespace polygran

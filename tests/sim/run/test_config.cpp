@@ -144,6 +144,9 @@ TEST(Config, CommandLineValuesAreNamedByTheirSet) {
   expect_all(error_of("[crater]\nbox_width = 22\noutlet_width = 30\n"), {"test.toml:3", "leaves no floor"});
   expect_all(error_of("", {"run.max_time=inf"}), {"--set run.max_time=inf", "not a finite number", "> 0"});
   expect_all(error_of("", {"output.analysis=yes"}), {"--set output.analysis=yes", "boolean"});
+  // A second assignment smuggled in after a line break is not dropped unseen.
+  expect_all(error_of("", {"law.k_coh=5\nrun.seed=3"}), {"--set law.k_coh=5", "more than one TOML assignment"});
+  expect_all(error_of("", {"run=3"}), {"--set run=3", "'run' is a table, not a key", "'run."});
 }
 
 // Messages echo numbers as written, not with the noise of 17 digits.
