@@ -532,7 +532,8 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
   std::string what = region ? "regions A, B, C" : "shaded by filling layer";
   if (!overlay.histograms.empty())
     what += "; outline histogram" + (hist_names.empty() ? std::string() : " of " + hist_names);
-  if (!overlay.slopes.empty()) what += "; slope";
+  // The lines of Eq. 0.2: triangles of the heaps' areas, not fits.
+  if (!overlay.slopes.empty()) what += overlay.slopes.size() == 1 ? "; equal-area slope" : "; equal-area slopes";
   SceneFigure fig(o, single_layout(view, o, false, caption_for(frame, o, what)));
   add_walls(fig, 0, frame, o);
 
