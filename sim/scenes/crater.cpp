@@ -20,20 +20,20 @@ void require(bool ok, const std::string& key, const std::string& what) {
 CraterScene build_crater(World& world, const CraterConfig& c, SceneRng& rng) {
   const double d = 2.0 * c.particles.radius;
   const double largest = 2.0 * max_radius(c.particles) / d;  // largest diameter, in d
-  require(c.box_width > 0, "box_width", "must be positive, got " + std::to_string(c.box_width));
+  require(c.box_width > 0, "box_width", "must be positive, got " + message_number(c.box_width));
   require(c.outlet_width > 0, "outlet_width",
-          "must be positive, got " + std::to_string(c.outlet_width));
+          "must be positive, got " + message_number(c.outlet_width));
   require(c.outlet_width <= c.box_width - 2.0 * largest, "outlet_width",
-          "an outlet of " + std::to_string(c.outlet_width) + " d leaves no floor in a box of " +
-              std::to_string(c.box_width) + " d; expected at most box_width - " +
-              std::to_string(2.0 * largest) + " d");
+          "an outlet of " + message_number(c.outlet_width) + " d leaves no floor in a box of " +
+              message_number(c.box_width) + " d; expected at most box_width - " +
+              message_number(2.0 * largest) + " d");
   require(c.fill_height >= 2.1 * largest, "fill_height",
-          "a filling of " + std::to_string(c.fill_height) +
-              " d holds no row of particles; expected at least " + std::to_string(2.1 * largest) + " d");
+          "a filling of " + message_number(c.fill_height) +
+              " d holds no row of particles; expected at least " + message_number(2.1 * largest) + " d");
   require(c.collect_depth >= 2.0 * largest, "collect_depth",
-          "must leave room for the particles under the outlet, got " + std::to_string(c.collect_depth) + " d");
+          "must leave room for the particles under the outlet, got " + message_number(c.collect_depth) + " d");
   require(c.collect_width >= 1.0, "collect_width",
-          "must be at least the box width (1), got " + std::to_string(c.collect_width));
+          "must be at least the box width (1), got " + message_number(c.collect_width));
 
   const double W = c.box_width * d, w = c.outlet_width * d, t = c.wall_thickness * d;
   const double D = c.collect_depth * d;

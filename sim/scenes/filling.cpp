@@ -1,6 +1,7 @@
 #include "scenes/filling.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -40,9 +41,9 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   double y, lo, hi;
   if (row_slots(0, y, lo, hi) < 1)
     throw std::invalid_argument("filling: a region of width " +
-                                std::to_string(region.x_max - region.x_min) +
-                                " m holds no particle of diameter " + std::to_string(2 * r_max) +
-                                " m; expected a width of at least " + std::to_string(pitch) + " m");
+                                message_number(region.x_max - region.x_min) +
+                                " m holds no particle of diameter " + message_number(2 * r_max) +
+                                " m; expected a width of at least " + message_number(pitch) + " m");
   // Counted before any is added: a scene too large for the World's limit is
   // refused at once, not after filling the memory.
   std::int64_t count = 0;
@@ -50,7 +51,7 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   const std::int64_t limit = world.settings().max_particles;
   if (world.particles().size() + count > limit)
     throw std::length_error("filling: " + std::to_string(region.rows) + " rows of particles of diameter " +
-                            std::to_string(2 * r_max) + " m would add " + std::to_string(count) +
+                            message_number(2 * r_max) + " m would add " + std::to_string(count) +
                             " particles to the " + std::to_string(world.particles().size()) + " there, " +
                             std::to_string(world.particles().size() + count) +
                             " in all, more than max_particles = " + std::to_string(limit) +
@@ -70,6 +71,12 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
     }
   }
   return added;
+}
+
+std::string message_number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
 }
 
 }  // namespace polygran

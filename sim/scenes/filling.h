@@ -7,6 +7,8 @@
 // shaded figures (Figs. 4, 5).
 #pragma once
 
+#include <string>
+
 #include "core/world.h"
 #include "scenes/particle_spec.h"
 
@@ -31,5 +33,9 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
 
 // The largest circumradius the spec can draw.
 double max_radius(const ParticleSpec& spec);
+
+// A number as the scenes' messages show it: six significant digits, no
+// trailing zeros (1e-09, 0.5, 22), where std::to_string gives 0.000000.
+std::string message_number(double v);
 
 }  // namespace polygran

@@ -28,10 +28,10 @@ CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
     if (!ok) throw std::invalid_argument("hopper." + key + ": " + what);
   };
   require(c.wall_angle > 0.0 && c.wall_angle <= 90.0, "wall_angle",
-          "must be in (0, 90] degrees, got " + std::to_string(c.wall_angle));
+          "must be in (0, 90] degrees, got " + message_number(c.wall_angle));
   require(c.outlet_width > 0.0, "outlet_width", "must be positive");
   require(c.fill_height >= 2.1 * largest, "fill_height",
-          "holds no row of particles; expected at least " + std::to_string(2.1 * largest) + " d");
+          "holds no row of particles; expected at least " + message_number(2.1 * largest) + " d");
   const double alpha = c.wall_angle * M_PI / 180.0;
   const double cot = std::cos(alpha) / std::sin(alpha);
   const double w = c.outlet_width * d, t = c.wall_thickness * d, D = c.collect_depth * d;

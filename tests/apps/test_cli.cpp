@@ -113,6 +113,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"hopper_above_a_lowered_limit",
                  "[run]\nscene = \"hopper\"\nmax_particles = 100\n[hopper]\nfill_height = 20\n",
                  {"hopper_above_a_lowered_limit.toml", "more than max_particles = 100"}},
+        // Numbers in scene messages as written, not as std::to_string's 0.000000.
+        BadInput{"collect_depth_tiny", "[crater]\ncollect_depth = 1e-9\n", {"crater.collect_depth", "got 1e-09 d"}},
         BadInput{"free_bodies_in_a_crater", "[[free.particle]]\ncorners = 6\nradius = 1e-3\ncentre = [0.0, 0.0]\n",
                  {"[[free.particle]] and [[free.wall]] tables are read by run.scene = \"free\" only",
                   "run.scene is \"crater\""}},
