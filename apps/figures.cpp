@@ -84,6 +84,59 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   if (series.empty()) throw std::runtime_error(run_dir.string() + ": series.pvd lists no frame");
   const int count = static_cast<int>(series.size());
   const int index = frame_index(run_dir.string(), r.frame, count);
+
+  // What the run's state allows, decided before any figure is drawn: a
+  // refused request leaves no figure behind. The crater and clogging figures
+  // need the run's state (its checkpoint: the analysis, the protocol) drawn
+  // with the frame written from that state: the last frame of a finished run.
+  // An interrupted run's checkpoint is later than its last frame, and the
+  // figure would mix two moments. Asked for by name, a figure that cannot be
+  // drawn is an error; under "all" it is left out.
+  std::optional<Run> opened;
+  bool draw_crater = false, draw_clogging = false;
+  int clogged_frame = -1;  // the last frame written before cohesion was switched off
+  if (wants(r, "crater") || wants(r, "clogging")) {
+    std::string why_not;
+    if (!fs::exists(run_dir / "checkpoint.pgc")) {
+      why_not = "the run folder has no checkpoint.pgc";
+    } else {
+      opened.emplace(Run::open(run_dir));
+      const double t_state = opened->world().time();
+      if (index != count - 1 || !(std::abs(series[index].time - t_state) <= 0.5 * opened->world().settings().dt))
+        why_not = "they are drawn from the run's state (checkpoint at t = " + std::to_string(t_state) +
+                  " s) with the frame written from it, and frame " + std::to_string(index) + " (t = " +
+                  std::to_string(series[index].time) + " s) is not that frame (resume an interrupted run "
+                  "to its end; layers, speed, contacts, kinetic_energy and force_chains draw any frame)";
+    }
+    if (!why_not.empty() && (named(r, "crater") || named(r, "clogging")))
+      throw UsageError(run_dir.string() + ": cannot render the crater or clogging figure: " + why_not);
+    if (why_not.empty()) {
+      const Run& run = *opened;
+      const std::string scene = run.config().text("run.scene");
+      draw_crater = wants(r, "crater") && run.crater() && scene == "crater";
+      if (named(r, "crater") && !draw_crater)
+        throw UsageError(run_dir.string() + ": cannot render the crater figure: the run is a " + scene +
+                         ", not a crater");
+      if (wants(r, "clogging") && run.crater()) {  // a crater or a hopper
+        const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
+        if (p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining) {
+          draw_clogging = true;
+          clogged_frame = 0;
+          for (int k = 0; k < count; ++k)
+            if (series[k].time <= p.clog_detected_time()) clogged_frame = k;
+        }
+      }
+      if (named(r, "clogging") && !draw_clogging)
+        throw UsageError(run_dir.string() + ": cannot render the clogging figure: " +
+                         (run.crater() ? std::string("the run did not clog")
+                                       : "the run is a " + scene + ", which has no outlet"));
+    }
+  }
+  const bool has_outflow = fs::exists(run_dir / "outflow.csv");
+  if (named(r, "outflow") && !has_outflow)
+    throw UsageError(run_dir.string() + ": cannot render the outflow figure: the run has no outflow.csv "
+                     "(written by a crater or hopper run when it ends)");
+
   vis::FrameData frame = vis::load_frame(run_dir, index);
   auto save = [&](const vis::Figure& f, const std::string& name) {
     const fs::path p = out / name;
@@ -100,59 +153,14 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
     save(vis::render_field(frame, field, o), std::string(field) + suffix + ".png");
   }
   if (wants(r, "force_chains")) save(vis::render_force_chains(frame, options), "force_chains" + suffix + ".png");
-
-  // Figures that need the run's state (its checkpoint: the analysis, the
-  // protocol) drawn with the frame written from that state: the last frame of
-  // a finished run. An interrupted run's checkpoint is later than its last
-  // frame, and the figure would mix two moments. Asked for by name, a figure
-  // that cannot be drawn is an error; under "all" it is left out.
-  if (wants(r, "crater") || wants(r, "clogging")) {
-    const bool has_checkpoint = fs::exists(run_dir / "checkpoint.pgc");
-    std::string why_not;
-    std::optional<Run> opened;
-    if (!has_checkpoint) {
-      why_not = "the run folder has no checkpoint.pgc";
-    } else {
-      opened.emplace(Run::open(run_dir));
-      const double t_state = opened->world().time();
-      if (index != count - 1 || !(std::abs(series[index].time - t_state) <= 0.5 * opened->world().settings().dt))
-        why_not = "they are drawn from the run's state (checkpoint at t = " + std::to_string(t_state) +
-                  " s) with the frame written from it, and frame " + std::to_string(index) + " (t = " +
-                  std::to_string(series[index].time) + " s) is not that frame (resume an interrupted run "
-                  "to its end; layers, speed, contacts, kinetic_energy and force_chains draw any frame)";
-    }
-    if (!why_not.empty() && (named(r, "crater") || named(r, "clogging")))
-      throw UsageError(run_dir.string() + ": cannot render the crater or clogging figure: " + why_not);
-    if (why_not.empty()) {
-      const Run& run = *opened;
-      const bool crater = run.crater() && run.config().text("run.scene") == "crater";
-      for (const char* kind : {"crater", "clogging"})
-        if (named(r, kind) && !crater)
-          throw UsageError(run_dir.string() + ": cannot render the " + kind + " figure: the run is a " +
-                           run.config().text("run.scene") + ", not a crater");
-      if (run.crater() && run.config().text("run.scene") == "crater" && wants(r, "crater")) {
-        vis::FrameData with_regions = vis::load_frame(run_dir, index);
-        const vis::CraterOverlay overlay = crater_overlay(run, with_regions);
-        save(vis::render_crater(with_regions, overlay, options), "crater.png");
-      }
-      if (run.crater() && wants(r, "clogging")) {
-        const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
-        if (p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining) {
-          // The last frame written before cohesion was switched off, and the end.
-          int clogged = 0;
-          for (int k = 0; k < count; ++k)
-            if (series[k].time <= p.clog_detected_time()) clogged = k;
-          save(vis::render_clogging(vis::load_frame(run_dir, clogged), frame, options), "clogging.png");
-        } else if (named(r, "clogging")) {
-          throw UsageError(run_dir.string() + ": cannot render the clogging figure: the run did not clog");
-        }
-      }
-    }
+  if (draw_crater) {
+    vis::FrameData with_regions = vis::load_frame(run_dir, index);
+    const vis::CraterOverlay overlay = crater_overlay(*opened, with_regions);
+    save(vis::render_crater(with_regions, overlay, options), "crater.png");
   }
-  if (named(r, "outflow") && !fs::exists(run_dir / "outflow.csv"))
-    throw UsageError(run_dir.string() + ": cannot render the outflow figure: the run has no outflow.csv "
-                     "(a crater's, written when the run ends)");
-  if (wants(r, "outflow") && fs::exists(run_dir / "outflow.csv")) {
+  if (draw_clogging)
+    save(vis::render_clogging(vis::load_frame(run_dir, clogged_frame), frame, options), "clogging.png");
+  if (wants(r, "outflow") && has_outflow) {
     vis::PlotOptions o;
     o.title = "Outflow";
     save(vis::plot_outflow({{run_dir.filename().string(), vis::read_csv(run_dir / "outflow.csv")}}, "t",

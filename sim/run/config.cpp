@@ -448,8 +448,9 @@ void check_consistency(const Config& c) {
       throw ConfigError(c.where(key) + ": key '" + key + "' = " + format_number(c.real(key)) +
                         " is shorter than the time step integration.dt = " + format_number(dt) +
                         "; expected at least " + format_number(dt) + " s");
-  // The protocol ends the run at its first look at or after run.max_time: a
-  // look less often than that would let the run go on past it.
+  // The protocol ends the run at its first look at or after run.max_time, at
+  // most a check interval late: an interval longer than the run would let it
+  // go on far past it (with 1e300 it never stopped).
   if (c.real("protocol.check_interval") > c.real("run.max_time"))
     throw ConfigError(c.where("protocol.check_interval") + ": key 'protocol.check_interval' = " +
                       format_number(c.real("protocol.check_interval")) + " is longer than run.max_time = " +

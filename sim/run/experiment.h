@@ -43,10 +43,7 @@ class CraterExperiment : public Experiment {
       : scene_(scene), protocol_(scene, criteria) {}
   void after_step(World& world) override { protocol_.after_step(world); }
   bool done() const override { return protocol_.done(); }
-  bool ended_at_time_limit() const override {
-    const DrainOutcome o = protocol_.outcome();
-    return o == DrainOutcome::time_limit || o == DrainOutcome::unclogged || o == DrainOutcome::still_clogged;
-  }
+  bool ended_at_time_limit() const override { return protocol_.ended_at_time_limit(); }
   bool looks_at(double time, double dt) const override { return protocol_.looks_at(time, dt); }
   std::string status() const override;
   int remaining() const override { return protocol_.above_outlet(); }

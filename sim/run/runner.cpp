@@ -158,11 +158,20 @@ bool may_change_on_resume(const std::string& key) {
   return key == "run.max_time" || key == "run.threads" || key.rfind("output.", 0) == 0;
 }
 
+// The [[free.*]] bodies of a configuration as its config.toml lists them.
+std::string free_bodies_of(const Config& c) {
+  const std::string text = to_toml(c);
+  const auto at = text.find("\n[[free.");
+  return at == std::string::npos ? std::string() : text.substr(at);
+}
+
 // The keys of `now` (other than those `skip` names) whose value differs from
-// `saved`'s, one line each.
+// `saved`'s, one line each, and a line if the free bodies differ.
 template <typename Skip>
 std::string differing_keys(const Config& saved, const Config& now, Skip skip) {
   std::string changed;
+  if (free_bodies_of(saved) != free_bodies_of(now))
+    changed += "\n  the [[free.particle]] / [[free.wall]] bodies differ from those the run was started with";
   for (const auto& [key, value] : now.values) {
     if (skip(key)) continue;
     const auto it = saved.values.find(key);
@@ -225,12 +234,12 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
 
 std::string Run::run_state() const {
   nlohmann::json j;
-  // What the run was started with (see check_unchanged), the keys that may
-  // change on resume at their defaults: the same run gives the same
-  // checkpoint with any number of threads.
+  // What the run was started with (see check_unchanged), run.threads at its
+  // default (any thread count is consistent with every other key): the same
+  // run gives the same checkpoint with any number of threads.
   Config started = config_;
   for (const KeySpec& k : config_keys())
-    if (may_change_on_resume(k.key)) started.values[k.key] = k.default_value;
+    if (k.key == "run.threads") started.values[k.key] = k.default_value;
   j["config"] = to_toml(started);
   j["experiment"] = experiment_->state_json();
   j["next_frame_time"] = next_frame_time_;

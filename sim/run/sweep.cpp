@@ -47,6 +47,12 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
   std::vector<std::string> names;
   std::vector<nlohmann::json> docs;
   for (const SweepRun& r : runs) {
+    // Only a finished run's metrics: one interrupted, failed or refused may
+    // hold those of an `analyze` in between, or of an earlier sweep.
+    if (!r.finished) {
+      docs.push_back(nlohmann::json::object());
+      continue;
+    }
     std::ifstream in(r.dir / "metrics.json");
     nlohmann::json j = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json::object();
     if (j.is_discarded()) j = nlohmann::json::object();
@@ -118,7 +124,12 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
         // settings: whether it finished is its checkpoint's to say (a
         // metrics.json may come from `analyze` of an interrupted run).
         const bool earlier = fs::exists(r.dir / "checkpoint.pgc");
-        if (earlier) Run::check_made_with(configs[k], r.dir);
+        if (earlier) {
+          Run::check_made_with(configs[k], r.dir);
+          // The keys that may differ (run.threads, output.*) take the values
+          // asked for now, as an edited config.toml does for `resume`.
+          write_file_atomically(r.dir / "config.toml", to_toml(configs[k]));
+        }
         Run run = earlier ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
         if (run.experiment().done() && fs::exists(r.dir / "metrics.json")) {
           r.finished = true;

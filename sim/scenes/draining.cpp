@@ -65,6 +65,7 @@ void DrainingProtocol::after_step(World& world) {
   if (phase_ == DrainPhase::unclogging && below - below_at_clog_ >= criteria_.unclog_particles)
     flow_resumed_ = true;
   if (t >= criteria_.max_time - 0.5 * dt) {  // the step nearest max_time
+    ended_at_time_limit_ = true;
     if (phase_ == DrainPhase::unclogging)
       finish(flow_resumed_ ? DrainOutcome::unclogged : DrainOutcome::still_clogged);
     else
@@ -130,6 +131,7 @@ std::string DrainingProtocol::state_json() const {
   j["below_at_clog"] = below_at_clog_;
   j["k_coh_before"] = k_coh_before_;
   j["flow_resumed"] = flow_resumed_;
+  j["ended_at_time_limit"] = ended_at_time_limit_;
   j["opening_pairs"] = opening_pairs_;
   j["t"] = t_;
   j["below"] = below_;
@@ -151,6 +153,7 @@ void DrainingProtocol::restore_state(const std::string& text) {
   below_at_clog_ = j.at("below_at_clog").get<int>();
   k_coh_before_ = j.at("k_coh_before").get<double>();
   flow_resumed_ = j.at("flow_resumed").get<bool>();
+  ended_at_time_limit_ = j.at("ended_at_time_limit").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();
   t_ = j.at("t").get<std::vector<double>>();
   below_ = j.at("below").get<std::vector<double>>();

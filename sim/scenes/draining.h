@@ -51,6 +51,8 @@ class DrainingProtocol {
 
   DrainPhase phase() const { return phase_; }
   DrainOutcome outcome() const { return outcome_; }
+  // Ended by run.max_time (time_limit, or an unclogging test decided there).
+  bool ended_at_time_limit() const { return ended_at_time_limit_; }
   double opening_time() const { return opening_time_; }
   bool settled_by_criterion() const { return settled_by_criterion_; }
   double clog_detected_time() const { return clog_time_; }
@@ -89,6 +91,7 @@ class DrainingProtocol {
   int below_at_clog_ = 0;
   double k_coh_before_ = 0.0;
   bool flow_resumed_ = false;
+  bool ended_at_time_limit_ = false;
   std::vector<std::pair<int, int>> opening_pairs_;
   std::vector<double> t_, below_, above_;
 };

@@ -16,6 +16,7 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -326,6 +327,19 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_EQ(other.exit_code, 2) << other.output;
   EXPECT_NE(other.output.find("law.mu = 0.1, the run was started with 0.6"), std::string::npos) << other.output;
   EXPECT_EQ(read(out / "law.k_coh=0" / "config.toml"), run_config);
+  {  // The refused runs' rows hold no metrics (their metrics.json is of the earlier sweep).
+    std::istringstream refused(read(out / "sweep.csv"));
+    std::string line;
+    std::getline(refused, line);
+    while (std::getline(refused, line)) {
+      std::stringstream fields(line);
+      int k = 0;
+      for (std::string f; std::getline(fields, f, ','); ++k)
+        if (k >= 2) {
+          EXPECT_EQ(f, "nan") << line;
+        }
+    }
+  }
   if (polygran("render --help").exit_code == 0) {  // built with the vis layer
     const Result render = polygran("render " + quote(out.string()) + " --what crater");
     EXPECT_EQ(render.exit_code, 2) << "a sweep folder's plots take no --what\n" << render.output;
@@ -342,9 +356,12 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_FALSE(fs::exists(out2));
 }
 
-// The same configuration gives the same files, byte for byte, on one thread
-// and on two: the checkpoint, the series and the metrics.
-TEST(Cli, OneAndTwoThreadsWriteTheSameFiles) {
+// The thread count asked for leaves no trace in the files: the checkpoint,
+// the series and the metrics are the same byte for byte. (kTiny's 44
+// particles compute on one thread whatever is asked, below
+// min_particles_per_thread; computing on two threads is tested by the World
+// tests': Determinism, ResumeEqualsUninterrupted, TangentialSprings.)
+TEST(Cli, TheThreadCountLeavesNoTraceInTheFiles) {
   const fs::path cfg = write_config("tiny_threads", kTiny);
   const fs::path one = scratch("threads_1"), two = scratch("threads_2");
   ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --set run.threads=1 --out " + quote(one.string())).exit_code, 0);
@@ -377,6 +394,78 @@ TEST(Cli, OneAndTwoThreadsWriteTheSameFiles) {
   EXPECT_NE(longer.output.find("finished at its time limit"), std::string::npos) << longer.output;
 }
 
+// Runs the review of the session's own changes found broken, each kept
+// working: a check interval longer than the default max_time (the saved
+// configuration is read back whole), a clogged hopper (its clogging figure
+// drawn by name; `resume` of it, ended before its time limit, is no refusal),
+// and a sweep of a free scene whose bodies changed (refused, not kept).
+TEST(Cli, LongCheckIntervalsClogsAndFreeBodiesSurviveTheirRunsBeingReadBack) {
+  // `polygran run` of `toml` (written as NAME.toml) into the folder NAME.
+  auto run_named = [](const std::string& name, const std::string& toml) {
+    const fs::path out = scratch(name);
+    return std::make_pair(out, polygran("run " + quote(write_config(name, toml).string()) + " --out " +
+                                        quote(out.string())));
+  };
+  const char* slow_looks = R"([run]
+scene = "free"
+max_time = 12.0
+[integration]
+gravity = 0.0
+dt = 1e-2
+[protocol]
+check_interval = 6.0
+[output]
+frame_interval = 1.0
+figures = false
+[[free.particle]]
+corners = 15
+radius = 0.5e-3
+centre = [0.0, 0.0]
+)";
+  const char* clogging_hopper = R"([run]
+scene = "hopper"
+max_time = 0.4
+[law]
+k_coh = 1e5
+[hopper]
+outlet_width = 2.5
+wall_angle = 60
+fill_height = 10
+[protocol]
+unclog = true
+max_settle_time = 0.01
+clog_time = 0.005
+[output]
+figures = false
+)";
+  const auto [slow_out, slow] = run_named("slow_looks", slow_looks);
+  ASSERT_EQ(slow.exit_code, 0) << slow.output;
+  const Result analysed = polygran("analyze " + quote(slow_out.string()));
+  EXPECT_EQ(analysed.exit_code, 0) << analysed.output;
+
+  const auto [hopper_out, clogged] = run_named("clogging_hopper", clogging_hopper);
+  ASSERT_EQ(clogged.exit_code, 0) << clogged.output;
+  ASSERT_NE(clogged.output.find("still clogged"), std::string::npos) << clogged.output;
+  const Result again = polygran("resume " + quote(hopper_out.string()));
+  EXPECT_EQ(again.exit_code, 0) << "it ended before its time limit\n" << again.output;
+  if (polygran("render --help").exit_code == 0) {
+    const Result figure = polygran("render " + quote(hopper_out.string()) + " --what clogging");
+    EXPECT_EQ(figure.exit_code, 0) << figure.output;
+    EXPECT_TRUE(fs::exists(hopper_out / "figures" / "clogging.png"));
+  }
+
+  const std::string body = "[[free.particle]]\ncorners = 15\nradius = 0.5e-3\ncentre = [0.0, 0.0]\n";
+  const std::string free = "[run]\nscene = \"free\"\nmax_time = 0.01\n[integration]\ndt = 1e-4\n[output]\n"
+                           "figures = false\n";
+  const fs::path one = write_config("free_sweep_one", free + body);
+  const fs::path other = write_config("free_sweep_other", free + body + "velocity = [0.1, 0.0]\n");
+  const fs::path sweep = scratch("free_sweep");
+  ASSERT_EQ(polygran("sweep " + quote(one.string()) + " --vary run.seed=1,2 --out " + quote(sweep.string())).exit_code, 0);
+  const Result changed = polygran("sweep " + quote(other.string()) + " --vary run.seed=1,2 --out " + quote(sweep.string()));
+  EXPECT_EQ(changed.exit_code, 2) << changed.output;
+  EXPECT_NE(changed.output.find("bodies differ"), std::string::npos) << changed.output;
+}
+
 // A figure a run cannot have, asked for by name, is a usage error (2), and
 // a damaged frame file an error naming it (1); neither leaves a figures folder.
 TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
@@ -386,7 +475,7 @@ TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
                                     "[output]\nframe_interval = 0.005\nfigures = false\n");
   const fs::path out = scratch("pile_render");
   ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(out.string())).exit_code, 0);
-  for (const char* kind : {"crater", "clogging", "outflow", "\"\""}) {
+  for (const char* kind : {"crater", "clogging", "outflow", "\"\"", "layers,crater"}) {
     const Result r = polygran("render " + quote(out.string()) + " --what " + kind);
     EXPECT_EQ(r.exit_code, 2) << kind << "\n" << r.output;
     EXPECT_FALSE(fs::exists(out / "figures")) << kind;
