@@ -460,6 +460,16 @@ void check_consistency(const Config& c) {
     throw ConfigError(c.source + ": [[free.particle]] and [[free.wall]] tables are read by run.scene = "
                       "\"free\" only, and run.scene is \"" + c.text("run.scene") +
                       "\"; expected them removed, or run.scene = \"free\"");
+  // A particle launched faster than the blow-up limit would stop the run at
+  // its first step, after its folder was written.
+  for (std::size_t k = 0; k < c.free_particles.size(); ++k) {
+    const Vec2& v = c.free_particles[k].velocity;
+    const double speed = std::hypot(v.x(), v.y()), limit = c.real("integration.max_speed");
+    if (!(speed <= limit))
+      throw ConfigError(c.source + ": [[free.particle]] number " + std::to_string(k + 1) + " has a speed of " +
+                        format_number(speed) + " m/s, above integration.max_speed = " + format_number(limit) +
+                        " m/s; expected at most that");
+  }
   if (c.text("run.scene") == "free" && c.free_particles.empty())
     throw ConfigError(c.source + ": run.scene = \"free\" needs at least one [[free.particle]]");
 }

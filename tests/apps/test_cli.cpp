@@ -116,6 +116,11 @@ INSTANTIATE_TEST_SUITE_P(
                  {"hopper_above_a_lowered_limit.toml", "more than max_particles = 100"}},
         // Numbers in scene messages as written, not as std::to_string's 0.000000.
         BadInput{"collect_depth_tiny", "[crater]\ncollect_depth = 1e-9\n", {"crater.collect_depth", "got 1e-09 d"}},
+        BadInput{"free_particle_too_fast",
+                 "[run]\nscene = \"free\"\n[[free.particle]]\ncorners = 6\nradius = 1e-3\ncentre = [0.0, 0.0]\n"
+                 "velocity = [150.0, 0.0]\n",
+                 {"free_particle_too_fast.toml", "[[free.particle]] number 1 has a speed of 150",
+                  "above integration.max_speed = 100"}},
         BadInput{"free_bodies_in_a_crater", "[[free.particle]]\ncorners = 6\nradius = 1e-3\ncentre = [0.0, 0.0]\n",
                  {"[[free.particle]] and [[free.wall]] tables are read by run.scene = \"free\" only",
                   "run.scene is \"crater\""}},
