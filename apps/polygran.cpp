@@ -274,7 +274,7 @@ int main(int argc, char** argv) {
       // A protocol that ended at the time limit has ended: a longer
       // run.max_time would be silently ignored, not honoured.
       const double max_time = r.config().real("run.max_time");
-      if (r.experiment().ended_at_time_limit() && r.world().time() < max_time - 0.5 * r.world().settings().dt) {
+      if (r.experiment().ended_at_time_limit() && !reached(r.world().time(), max_time, r.world().settings().dt)) {
         std::ostringstream m;
         m << resume_dir << ": the run finished at its time limit, t = " << r.world().time() << " s, and run.max_time = "
           << max_time << " s in config.toml cannot continue it (its protocol has ended); expected the limit it ran "

@@ -49,6 +49,9 @@ struct WorldSettings {
 inline double next_grid_time(double t, double interval) {
   return (std::round(t / interval) + 1.0) * interval;
 }
+// Whether the step whose clock reads t (s) is the one nearest the time `at`,
+// or a later one (dt: the time step).
+inline bool reached(double t, double at, double dt) { return t >= at - 0.5 * dt; }
 
 // Thrown when a run blows up or meets an impossible configuration; the
 // message names the step, the particles and the likely cause.

@@ -29,10 +29,8 @@ void add_run_metrics(analysis::MetricList& m, const Run& run) {
 // ended at run.max_time, whatever phase the protocol was in (a clog being
 // watched after k_coh = 0 ends there with the outcome unclogged or
 // still_clogged, not time_limit).
-void add_protocol_metrics(analysis::MetricList& m, const DrainingProtocol& p, const Run& run) {
-  const double half_step = 0.5 * run.world().settings().dt;  // the step nearest max_time
-  const bool at_limit = p.outcome() == DrainOutcome::time_limit ||
-                        run.world().time() >= run.config().real("run.max_time") - half_step;
+void add_protocol_metrics(analysis::MetricList& m, const DrainingProtocol& p) {
+  const bool at_limit = p.ended_at_time_limit();
   const bool clogged = p.clog_detected_time() >= 0.0;
   const bool opened = p.opening_time() >= 0.0;
   m.push_back(analysis::metric("stopper_opened_at", opened ? p.opening_time() : analysis::kNaN, "s"));
@@ -111,7 +109,7 @@ analysis::MetricList analyze_run(const Run& run) {
       add_run_metrics(metrics, run);
       metrics.push_back(analysis::metric("outflow_rate", outflow.rate.rate, "particles/s"));
       metrics.push_back(analysis::metric("outlet_width", run.config().real("hopper.outlet_width"), "d"));
-      add_protocol_metrics(metrics, p, run);
+      add_protocol_metrics(metrics, p);
       analysis::write_time_series_csv(dir + "/outflow.csv", series.t,
                                       {{"below", series.below}, {"above", series.above}});
       analysis::write_metrics_json(dir + "/metrics.json", metrics);
@@ -124,7 +122,7 @@ analysis::MetricList analyze_run(const Run& run) {
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
     add_run_metrics(metrics, run);
-    add_protocol_metrics(metrics, p, run);
+    add_protocol_metrics(metrics, p);
     analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);
     analysis::write_metrics_json(dir + "/metrics.json", metrics);
     return metrics;

@@ -25,7 +25,7 @@ void SettlingExperiment::after_step(World& world) {
   if (!at_rest_) rest_since_ = -1.0;
   else if (rest_since_ < 0) rest_since_ = world.time();
   const bool held = at_rest_ && world.time() - rest_since_ >= static_hold_;
-  time_limit_ = !held && world.time() >= max_time_ - 0.5 * dt;  // the step nearest max_time
+  time_limit_ = !held && reached(world.time(), max_time_, dt);
   done_ = held || time_limit_;
 }
 

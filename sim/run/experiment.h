@@ -68,10 +68,8 @@ class SettlingExperiment : public Experiment {
         static_hold_(static_hold), max_time_(max_time) {}
   void after_step(World& world) override;
   bool done() const override { return done_; }
-  bool ended_at_time_limit() const override { return done_ && time_limit_; }
-  bool looks_at(double time, double dt) const override {
-    return !done_ && time >= next_check_ - 0.5 * dt;
-  }
+  bool ended_at_time_limit() const override { return time_limit_; }
+  bool looks_at(double time, double dt) const override { return !done_ && reached(time, next_check_, dt); }
   std::string status() const override;
   std::string state_json() const override;
   void restore_state(const std::string& json) override;

@@ -197,7 +197,7 @@ Run Run::resume(const fs::path& run_dir) { return load(run_dir, false); }
 void Run::check_made_with(const Config& config, const fs::path& run_dir) {
   const Config made = load_config((run_dir / "config.toml").string());
   const std::string changed = differing_keys(made, config, [](const std::string& key) {
-    return key == "run.threads" || key.rfind("output.", 0) == 0;
+    return key != "run.max_time" && may_change_on_resume(key);
   });
   if (changed.empty()) return;
   throw ConfigError(run_dir.string() + ": holds a run made with other settings:" + changed +
@@ -275,7 +275,7 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
   // The experiment ends itself at run.max_time (at its next look); the
   // guard only bounds a protocol that would not.
   const double hard_stop = max_time + config_.real("protocol.check_interval") + 2.0 * dt;
-  auto frame_due = [&](double t) { return t >= next_frame_time_ - 0.5 * dt; };
+  auto frame_due = [&](double t) { return reached(t, next_frame_time_, dt); };
   while (!experiment_->done() && w.time() < hard_stop) {
     // The contacts' details only for the steps that are written: a frame's,
     // and those after which the experiment looks and may end, or the guard

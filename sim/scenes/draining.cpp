@@ -64,7 +64,7 @@ void DrainingProtocol::after_step(World& world) {
 
   if (phase_ == DrainPhase::unclogging && below - below_at_clog_ >= criteria_.unclog_particles)
     flow_resumed_ = true;
-  if (t >= criteria_.max_time - 0.5 * dt) {  // the step nearest max_time
+  if (reached(t, criteria_.max_time, dt)) {
     ended_at_time_limit_ = true;
     if (phase_ == DrainPhase::unclogging)
       finish(flow_resumed_ ? DrainOutcome::unclogged : DrainOutcome::still_clogged);

@@ -45,7 +45,7 @@ class DrainingProtocol {
   // Whether after_step at simulated time `time` acts (and may end the run):
   // on the step nearest each look's time (dt: the time step, s).
   bool looks_at(double time, double dt) const {
-    return phase_ != DrainPhase::done && time >= next_check_ - 0.5 * dt;
+    return phase_ != DrainPhase::done && reached(time, next_check_, dt);
   }
   bool done() const { return phase_ == DrainPhase::done; }
 
