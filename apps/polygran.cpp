@@ -170,6 +170,16 @@ int main(int argc, char** argv) {
   CLI::App* keys = app.add_subcommand("keys", "List every configuration key with its default");
   keys->add_flag("--markdown", markdown, "Print the reference as Markdown (docs/configuration.md)");
 
+  // CLI11 would take a mistyped command for a stray argument and say only
+  // that a subcommand is required.
+  const std::vector<CLI::App*> commands = app.get_subcommands([](const CLI::App*) { return true; });
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(commands.begin(), commands.end(), [&](const CLI::App* c) { return c->check_name(argv[1]); })) {
+    std::cerr << "polygran: unknown command '" << argv[1] << "'; expected one of:";
+    for (const CLI::App* c : commands) std::cerr << " " << c->get_name();
+    std::cerr << " (polygran --help lists them)\n";
+    return kUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -20,26 +20,42 @@ std::vector<Vec2> draw_particle(const ParticleSpec& spec, const Vec2& c, SceneRn
   return corners;
 }
 
-int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, SceneRng& rng,
-              int first_layer) {
-  const double r_max = max_radius(spec);
-  // 5% clearance between neighbouring bounding circles on the grid.
-  const double pitch = 2.1 * r_max;
-  const double half = 0.5 * pitch;
+namespace {
+
+// The grid of a filling: its pitch (5% clearance between neighbouring
+// bounding circles) and the slots of each row.
+struct FillGrid {
+  double pitch, half;
+  const FillRegion& region;
+  FillGrid(const ParticleSpec& spec, const FillRegion& r) : pitch(2.1 * max_radius(spec)), half(0.5 * pitch), region(r) {}
   // Horizontal room a circle of radius `half` needs beside a side inclined
   // with cotangent c: half / sin = half sqrt(1 + c^2), beyond the slot half.
-  auto extra = [&](double c) { return half * (std::sqrt(1.0 + c * c) - 1.0); };
+  double extra(double c) const { return half * (std::sqrt(1.0 + c * c) - 1.0); }
   // Row `row` lies at height y; its slots span [lo, hi]. Returns how many
   // particles it holds.
-  auto row_slots = [&](int row, double& y, double& lo, double& hi) {
+  int slots(int row, double& y, double& lo, double& hi) const {
     y = region.y_min + (row + 0.5) * pitch;
     const double h = y - region.y_min;
     lo = region.x_min - region.cot_left * h + extra(region.cot_left);
     hi = region.x_max + region.cot_right * h - extra(region.cot_right);
     return static_cast<int>(std::floor((hi - lo) / pitch));
-  };
+  }
+};
+
+}  // namespace
+
+int first_row_slots(const ParticleSpec& spec, const FillRegion& region) {
   double y, lo, hi;
-  if (row_slots(0, y, lo, hi) < 1)
+  return FillGrid(spec, region).slots(0, y, lo, hi);
+}
+
+int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, SceneRng& rng,
+              int first_layer) {
+  const double r_max = max_radius(spec);
+  const FillGrid grid(spec, region);
+  const double pitch = grid.pitch;
+  double y, lo, hi;
+  if (grid.slots(0, y, lo, hi) < 1)
     throw std::invalid_argument("filling: a region of width " +
                                 message_number(region.x_max - region.x_min) +
                                 " m holds no particle of diameter " + message_number(2 * r_max) +
@@ -47,7 +63,7 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   // Counted before any is added: a scene too large for the World's limit is
   // refused at once, not after filling the memory.
   std::int64_t count = 0;
-  for (int row = 0; row < region.rows; ++row) count += row_slots(row, y, lo, hi);
+  for (int row = 0; row < region.rows; ++row) count += grid.slots(row, y, lo, hi);
   const std::int64_t limit = world.settings().max_particles;
   if (world.particles().size() + count > limit)
     throw std::length_error("filling: " + std::to_string(region.rows) + " rows of particles of diameter " +
@@ -59,7 +75,7 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int added = 0;
   for (int row = 0; row < region.rows; ++row) {
-    const int per_row = row_slots(row, y, lo, hi);
+    const int per_row = grid.slots(row, y, lo, hi);
     // A random horizontal offset per row keeps the rows from stacking into
     // columns (monodisperse grains order readily, paper Section 3).
     const double offset = (hi - lo - per_row * pitch) * unit(rng);

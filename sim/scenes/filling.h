@@ -24,6 +24,10 @@ struct FillRegion {
   double cot_left = 0.0, cot_right = 0.0;
 };
 
+// How many particles the first row of the region holds (0: the region is
+// narrower than a particle, which fill_rows refuses).
+int first_row_slots(const ParticleSpec& spec, const FillRegion& region);
+
 // Adds the particles and returns how many were added. Throws
 // std::invalid_argument if not even one particle fits across the region, and
 // std::length_error, before adding any, if the World's max_particles would

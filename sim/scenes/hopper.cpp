@@ -53,11 +53,9 @@ CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
   const double pitch = 2.1 * max_radius(c.particles);
   FillRegion region{-0.5 * w, 0.5 * w, 0.0, static_cast<int>(std::floor(c.fill_height * d / pitch)),
                     c.rows_per_layer, cot, cot};
-  try {
-    scene.particle_count = fill_rows(world, c.particles, region, rng);
-  } catch (const std::invalid_argument&) {
-    // The outlet is narrower than a particle: start the filling one row up,
-    // where the walls have opened enough.
+  if (first_row_slots(c.particles, region) < 1) {
+    // The outlet is narrower than a particle: start the filling higher up,
+    // where the walls have opened to three pitches.
     int skipped = 1;
     for (;; ++skipped) {
       region.x_min = -0.5 * w - cot * skipped * pitch;
@@ -68,8 +66,8 @@ CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
     }
     require(cot > 0.0 && skipped <= 1000, "outlet_width",
             "vertical walls around an outlet narrower than a particle hold no filling");
-    scene.particle_count = fill_rows(world, c.particles, region, rng);
   }
+  scene.particle_count = fill_rows(world, c.particles, region, rng);
   scene.diameter = d;
   analysis::CraterGeometry& g = scene.geometry;
   g.x_left = left_top.x();

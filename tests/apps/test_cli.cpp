@@ -161,6 +161,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         UsageCase{"missing_required_argument", "run", "", {"config is required"}},
         UsageCase{"no_subcommand", "", "", {"subcommand is required"}},
+        UsageCase{"unknown_subcommand", "bogus {config}", "", {"unknown command 'bogus'", "run", "resume", "sweep", "analyze", "keys"}},
         UsageCase{"config_file_does_not_exist", "run {missing}", "", {"File does not exist", "usage_config_file_does_not_exist_missing"}},
         UsageCase{"unknown_option", "run {config} --no-such-option", "", {"--no-such-option"}},
         UsageCase{"run_folder_does_not_exist", "analyze {missing}", "", {"Directory does not exist"}},
