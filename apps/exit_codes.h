@@ -22,6 +22,13 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// SIGINT or SIGTERM after the simulation itself finished (its checkpoint is
+// written): what was being done when it came.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // The index of frame `requested` of a series of `count` frames, counted from
 // the end when negative (-1: the last); a UsageError naming `where` if there
 // is no such frame.

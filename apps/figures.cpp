@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "exit_codes.h"
+#include "io/interrupt.h"
 #include "run/analyze.h"
 #include "run/runner.h"
 #include "vis/polygran_vis.h"
@@ -143,6 +144,8 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
     fs::create_directories(out);
     vis::save_png(f, p);
     written.push_back(p);
+    // A Ctrl-C while the figures of a run are drawn stops before the next.
+    if (interrupt_requested()) throw Interrupted("the figures were being drawn (" + name + " written)");
   };
   const std::string suffix = index == count - 1 ? "" : "_" + std::to_string(index);
   if (wants(r, "layers")) save(vis::render_layers(frame, options), "layers" + suffix + ".png");
@@ -182,20 +185,10 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
 std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
   std::vector<fs::path> written;
   const fs::path out = sweep_dir / "figures";
-  fs::create_directories(out);
   const vis::Table sweep = vis::read_csv(sweep_dir / "sweep.csv");
-  // The configured k_coh, not the final one: the unclogging protocol sets
-  // k_coh to 0 in a run that clogged, which would move it to the origin.
-  const std::string k_coh = "k_coh_configured";
-  if (!sweep.has(k_coh) || !sweep.has("angle_of_repose_A")) return written;  // not a crater sweep over k_coh
-  vis::SweepColumns c;
-  c.k_coh = k_coh;
-  c.angle_A = "angle_of_repose_A";
-  c.angle_B = "angle_of_repose_B";
-  c.angle_C = "angle_of_repose_C";
-  c.contact_length = "contact_length_mean";
-  c.contacts_per_particle = "contacts_per_particle_ABC";
-  c.persistence = "contact_persistence_C";
+  const vis::SweepColumns c;  // sweep.csv's own columns
+  if (!sweep.has(c.k_coh) || !sweep.has(c.angle_A)) return written;  // not a crater sweep over k_coh
+  fs::create_directories(out);
   auto save = [&](const vis::Figure& f, const std::string& name) {
     vis::save_png(f, out / name);
     written.push_back(out / name);
@@ -207,7 +200,7 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
   save(vis::plot_persistence(sweep, c), "fig11_persistence.png");
   std::vector<vis::LabelledTable> spectra, outflows;
   const std::vector<std::string> runs = sweep.strings("run");
-  const std::vector<double> k = sweep.numbers(k_coh);
+  const std::vector<double> k = sweep.numbers(c.k_coh);
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const fs::path dir = sweep_dir / runs[r];
     const std::string label = vis::k_coh_label(k[r]);

@@ -24,7 +24,8 @@ std::vector<std::filesystem::path> render_run_figures(const std::filesystem::pat
                                                       const FigureRequest& request);
 
 // The paper's plots from a sweep folder's sweep.csv (and each run's
-// spectrum.csv and outflow.csv), into sweep_dir/figures/.
+// spectrum.csv and outflow.csv), into sweep_dir/figures/; none (and no
+// folder) if the table is not that of a crater sweep over k_coh.
 std::vector<std::filesystem::path> render_sweep_figures(const std::filesystem::path& sweep_dir);
 
 const std::vector<std::string>& figure_kinds();

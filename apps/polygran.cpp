@@ -15,6 +15,7 @@
 
 #include "exit_codes.h"
 #include "io/checkpoint.h"
+#include "io/interrupt.h"
 #ifdef POLYGRAN_WITH_VIS
 #include "figures.h"
 #endif
@@ -98,12 +99,14 @@ int finish(Run& run, Run::Stop stop) {
             << " frames)\n"
             << "  checkpoint:  " << run.checkpoint_path().string() << "\n";
   if (run.config().boolean("output.analysis")) {
+    if (interrupt_requested()) throw Interrupted("the analysis was about to start");
     const analysis::MetricList metrics = analyze_run(run);
     std::cout << "  metrics:     " << (dir / "metrics.json").string() << "\n";
     print_headline_metrics(metrics);
   }
 #ifdef POLYGRAN_WITH_VIS
   if (run.config().boolean("output.figures")) {
+    if (interrupt_requested()) throw Interrupted("the figures were about to be drawn");
     const auto files = app::render_run_figures(dir, app::FigureRequest());
     std::cout << "  figures:     " << (dir / "figures").string() << " (" << files.size() << " images)\n";
   }
@@ -114,6 +117,9 @@ int finish(Run& run, Run::Stop stop) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every line out at once: a batch job's log keeps what was printed even if
+  // the process is killed (a second Ctrl-C).
+  std::cout << std::unitbuf;
   CLI::App app{"polygran: 2D DEM of cohesive polygonal particles (Matuttis & Schinner)"};
   app.require_subcommand(1);
 
@@ -163,7 +169,7 @@ int main(int argc, char** argv) {
   CLI::Option* render_what = render->add_option("--what", what,
                      "Comma-separated kinds: all, layers, crater, speed, contacts, kinetic_energy, force_chains, "
                      "clogging, outflow, animation");
-  render->add_option("--width", request.width, "Image width in pixels")->check(CLI::Range(64, 16384));
+  render->add_option("--width", request.width, "Image width in pixels")->check(CLI::Range(128, 16384));
 #endif
 
   bool markdown = false;
@@ -223,7 +229,7 @@ int main(int argc, char** argv) {
           });
       std::cout << "table: " << r.table.string() << "\n";
 #ifdef POLYGRAN_WITH_VIS
-      if (!r.interrupted)
+      if (!r.interrupted && load_config(sweep_config, sweep_sets).boolean("output.figures"))
         for (const fs::path& f : app::render_sweep_figures(sweep_out)) std::cout << "  " << f.string() << "\n";
 #endif
       if (r.interrupted) {
@@ -241,6 +247,10 @@ int main(int argc, char** argv) {
           throw UsageError(dir.string() + ": a sweep folder's plots take no --frame or --what (they are drawn "
                            "from sweep.csv); render one of its runs for those");
         files = app::render_sweep_figures(dir);
+        if (files.empty())
+          throw UsageError(dir.string() + ": its sweep.csv has no crater columns (k_coh_configured, "
+                           "angle_of_repose_A): the plots of a sweep are those of a crater sweep (paper Figs. 3, "
+                           "6, 7, 9-11); render one of its runs for its figures");
       } else {
         request.what.clear();
         std::stringstream list(what);
@@ -260,6 +270,11 @@ int main(int argc, char** argv) {
       return kSuccess;
     }
 #endif
+    // resume and analyze take a run folder, not a sweep's.
+    for (const std::string* dir : {&analyze_dir, &resume_dir})
+      if (!dir->empty() && fs::exists(fs::path(*dir) / "sweep.csv") && !fs::exists(fs::path(*dir) / "config.toml"))
+        throw UsageError(*dir + ": a sweep folder (it holds sweep.csv); expected one run's folder, such as one of "
+                         "its subfolders, or the sweep command run again to continue the sweep");
     if (*analyze) {
       const Run r = Run::open(analyze_dir);
       if (analyze_frame_option->count() > 0) {
@@ -275,7 +290,8 @@ int main(int argc, char** argv) {
         return kSuccess;
       }
       const analysis::MetricList metrics = analyze_run(r);
-      std::cout << "metrics: " << (fs::path(analyze_dir) / "metrics.json").string() << "\n";
+      std::cout << "measured the checkpoint's state at t = " << r.world().time() << " s\n"
+                << "metrics: " << (fs::path(analyze_dir) / "metrics.json").string() << "\n";
       print_headline_metrics(metrics);
       return kSuccess;
     }
@@ -300,6 +316,11 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "polygran: " << e.what() << "\n";
     return kUsage;
+  } catch (const Interrupted& e) {
+    const std::string dir = *resume ? resume_dir : out_dir;
+    std::cout << "interrupted after the simulation finished, while " << e.what()
+              << "; its checkpoint is written\nanalyse and draw it with: polygran resume " << dir << "\n";
+    return kInterrupted;
   } catch (const CheckpointError& e) {
     std::cerr << "polygran: checkpoint error: " << e.what() << "\n";
     return kBadCheckpoint;

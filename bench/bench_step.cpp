@@ -40,8 +40,8 @@ constexpr int kTileRows = 52;   // 40 d x 52 rows: about 2,000 particles
 // The settled 2k tile, built once and cached.
 const Checkpoint& settled_tile() {
   static const Checkpoint tile = [] {
-    // (v3: checkpoint format 3; a build of another format keeps its own file.)
-    const fs::path cache = fs::temp_directory_path() / "polygran_bench_tile_v3.pgc";
+    // (v4: checkpoint format 4; a build of another format keeps its own file.)
+    const fs::path cache = fs::temp_directory_path() / "polygran_bench_tile_v4.pgc";
     if (fs::exists(cache)) {
       try {
         return read_checkpoint(cache);

@@ -96,14 +96,18 @@ std::vector<PlotSeries> table_series(const Table& table, const std::string& x,
                                      PlotSeries::Style style, const std::string& group_by = {});
 
 // Column names of a sweep table (one row per run).
+// The defaults are the columns of polygran's sweep.csv (docs/metrics.md).
+// k_coh is the configured value, the one each run was given: the unclogging
+// protocol sets k_coh to 0 in a run that clogged, which would move it to the
+// origin.
 struct SweepColumns {
-  std::string k_coh = "k_coh";                                  // N/m
-  std::string angle_A = "angle_A";                              // deg
-  std::string angle_B = "angle_B";                              // deg
-  std::string angle_C = "angle_C";                              // deg
-  std::string contact_length = "contact_length";                // d (or m, per the unit)
-  std::string contacts_per_particle = "contacts_per_particle";  // mean count
-  std::string persistence = "persistence_C";                    // fraction or %
+  std::string k_coh = "k_coh_configured";                           // N/m
+  std::string angle_A = "angle_of_repose_A";                        // deg
+  std::string angle_B = "angle_of_repose_B";                        // deg
+  std::string angle_C = "angle_of_repose_C";                        // deg
+  std::string contact_length = "contact_length_mean";               // d (or m, per the unit)
+  std::string contacts_per_particle = "contacts_per_particle_ABC";  // mean count
+  std::string persistence = "contact_persistence_C";                // fraction or %
 };
 
 // Paper figures from a sweep table. k_coh is plotted in 10^5 N/m unless

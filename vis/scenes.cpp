@@ -420,9 +420,15 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
     vtkDataArray* ai = cell_array(contacts, "i");
     vtkDataArray* aj = cell_array(contacts, "j");
     vtkDataArray* fn = cell_array(contacts, "normal_force");
+    // The widths are the forces: without them a figure of equal lines would
+    // pass for one of equal forces.
+    if (fn == nullptr)
+      throw std::invalid_argument("render_force_chains: the contacts of frame " + std::to_string(frame.frame) +
+                                  " have no cell array 'normal_force'; expected the contacts of "
+                                  "docs/output-format.md");
     vtkNew<vtkIdList> pts;
     for (vtkIdType c = 0; c < contacts->GetNumberOfCells(); ++c) {
-      const double f = fn ? fn->GetComponent(c, 0) : 1.0;
+      const double f = fn->GetComponent(c, 0);
       if (!(f > 0)) continue;
       contacts->GetCellPoints(c, pts);
       if (pts->GetNumberOfIds() < 1) continue;

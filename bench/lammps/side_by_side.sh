@@ -5,7 +5,7 @@
 #
 # 1. installs Debian's `lammps` when `lmp` is missing (apt-get, idempotent);
 # 2. builds bench_step (Release) in $BUILD unless it is there, runs it once to
-#    create the cached settled tile ${TMPDIR:-/tmp}/polygran_bench_tile_v3.pgc
+#    create the cached settled tile ${TMPDIR:-/tmp}/polygran_bench_tile_v4.pgc
 #    if missing, and exports the tile as a LAMMPS body/rounded/polygon data
 #    file (export_pile.cpp, compiled here against libpolygran_sim.a);
 # 3. runs both codes in one sitting: 1 thread / 1 rank and 2 threads / 2 MPI
@@ -33,7 +33,7 @@ ROUNDING=0.04     # rounding diameter of the LAMMPS bodies, mm (radius > polygra
 COH_RANGE=0.01    # cohesion range (last pair_style argument), mm
 COH_KNA=100       # cohesion stiffness k_na, N/mm (max attraction k_na*range = 1 N)
 PG_KCOH=20000     # polygran's cohesion case of bench_step (k_coh, N/m)
-CKPT=${TMPDIR:-/tmp}/polygran_bench_tile_v3.pgc
+CKPT=${TMPDIR:-/tmp}/polygran_bench_tile_v4.pgc
 
 die() { echo "side_by_side: $*" >&2; exit 1; }
 

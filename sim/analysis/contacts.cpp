@@ -32,9 +32,8 @@ ContactStatistics contact_statistics(Span<ContactSample> contacts, double diamet
   }
   s.length = summarize(length);
   s.area = summarize(area);
-  const int bins = std::max(1, options.bins);
-  s.length_histogram = histogram_from_zero(length, bins);
-  s.area_histogram = histogram_from_zero(area, bins);
+  s.length_histogram = histogram_from_zero(length, options.bins);
+  s.area_histogram = histogram_from_zero(area, options.bins);
   return s;
 }
 
@@ -42,7 +41,11 @@ std::vector<int> contacts_per_particle(int particle_count, Span<ContactSample> c
                                        bool count_wall_contacts) {
   std::vector<int> z(std::max(0, particle_count), 0);
   auto add = [&](int p) {
-    if (p >= 0 && p < particle_count) ++z[p];
+    if (p < 0 || p >= particle_count)
+      throw std::invalid_argument("contacts_per_particle: a contact names particle " + std::to_string(p) +
+                                  "; expected an index below the " + std::to_string(particle_count) +
+                                  " particles");
+    ++z[p];
   };
   for (const ContactSample& c : contacts) {
     if (c.with_wall()) {

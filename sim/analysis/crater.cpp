@@ -20,6 +20,47 @@ double mean_of_valid(double a, double b) {
   return kNaN;
 }
 
+// The grains labelled C that rest on the collecting floor at y_collect:
+// those whose lowest corner is within 0.1 d of it and that touch something
+// (the floor), and every C grain joined to them through contacts between C
+// grains.
+std::vector<unsigned char> resting_on_collecting_floor(const GrainsView& grains, Span<ContactSample> contacts,
+                                                       Span<int> labels, double y_collect, double d) {
+  const int n = grains.size();
+  std::vector<std::vector<int>> touching(n);
+  std::vector<unsigned char> on_wall(n, 0);
+  for (const ContactSample& c : contacts) {
+    if (c.with_wall()) {
+      on_wall[c.i] = 1;
+    } else if (labels[c.i] == kRegionC && labels[c.j] == kRegionC) {
+      touching[c.i].push_back(c.j);
+      touching[c.j].push_back(c.i);
+    }
+  }
+  std::vector<unsigned char> resting(n, 0);
+  std::vector<int> todo;
+  for (int p = 0; p < n; ++p) {
+    if (labels[p] != kRegionC || !on_wall[p]) continue;
+    const Vec2* corner = grains.polygon(p);
+    double lowest = corner[0].y();
+    for (int k = 1; k < grains.polygon_size(p); ++k) lowest = std::min(lowest, corner[k].y());
+    if (lowest <= y_collect + 0.1 * d) {
+      resting[p] = 1;
+      todo.push_back(p);
+    }
+  }
+  while (!todo.empty()) {
+    const int p = todo.back();
+    todo.pop_back();
+    for (const int q : touching[p])
+      if (!resting[q]) {
+        resting[q] = 1;
+        todo.push_back(q);
+      }
+  }
+  return resting;
+}
+
 }  // namespace
 
 CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> contacts,
@@ -30,7 +71,6 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
     throw std::invalid_argument("measure_crater: bin_width_d must be positive");
   CraterMeasurements m;
   m.geometry = geometry;
-  m.particle_count = grains.size();
   m.diameter = options.diameter > 0.0 ? options.diameter : mean_diameter(grains);
   if (!(m.diameter > 0.0))
     throw std::invalid_argument(
@@ -44,10 +84,19 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
   // A grain touching nothing is in flight (falling through the outlet,
   // bouncing off the surface), not part of a heap; a rattler inside a heap has
   // no contact either, but it never tops a bin.
-  if (options.outlines_skip_grains_in_flight) {
+  if (options.contacts_complete) {
     const std::vector<int> z = contacts_per_particle(grains.size(), contacts, true);
     for (int p = 0; p < grains.size(); ++p)
       if (z[p] == 0) box[p] = in_c[p] = 0;
+    // Heap C rests on the collecting floor. A grain below the box floor that
+    // is held by contacts to anything else (glued in the outlet slot or under
+    // the box floor, paper Section 5) is in no region.
+    const std::vector<unsigned char> on_floor = resting_on_collecting_floor(grains, contacts, m.labels, g.y_collect, d);
+    for (int p = 0; p < grains.size(); ++p)
+      if (m.labels[p] == kRegionC && z[p] > 0 && !on_floor[p]) {
+        m.labels[p] = kRegionNone;
+        in_c[p] = 0;
+      }
   }
   const double w = options.bin_width_d * d;
   m.profile_A = height_profile(grains, box, g.x_left, g.x_outlet_left, w, g.y_floor);
@@ -94,7 +143,6 @@ MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* 
     l.push_back(metric(name, v, unit));
   };
   add("particle_diameter", d, "m");
-  add("particle_count", m.particle_count, "count");
   add("particles_A", m.coordination.A.particles, "count");
   add("particles_B", m.coordination.B.particles, "count");
   add("particles_C", m.coordination.C.particles, "count");
@@ -154,6 +202,8 @@ MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* 
     add("contact_persistence_C", p.contact_C.fraction(), "1");
     add("contact_persistence_pairs_all", static_cast<double>(p.contact_all.pairs), "count");
     add("contact_persistence_pairs_C", static_cast<double>(p.contact_C.pairs), "count");
+    add("contact_persistence_particles_all", p.particles_all.fraction(), "1");
+    add("contact_persistence_particles_C", p.particles_C.fraction(), "1");
     add("nearest_within_gap_all", p.nearest_all.fraction(), "1");
     add("nearest_within_gap_C", p.nearest_C.fraction(), "1");
     add("next_nearest_within_gap_all", p.next_nearest_all.fraction(), "1");

@@ -38,11 +38,14 @@ struct CraterAnalysisOptions {
   double floor_threshold_d = 0.0; // height (in d) up to which a bin is bare floor
   double fit_margin = 0.1;        // see SlopeOptions
   double max_speed = 0.0;         // m/s; > 0 (with velocities): faster grains are in no region
-  // The outlines are the heaps': a grain that touches nothing (no contact in
-  // `contacts`, walls included) is in flight and raises no bin. It keeps its
-  // region and counts in the contact numbers (z = 0, as a rattler). For
-  // states whose contacts are all given (a run's); off for bare outlines.
-  bool outlines_skip_grains_in_flight = false;
+  // `contacts` are all of the state's contacts (a run's), so the outlines can
+  // be the heaps': a grain that touches nothing (walls included) is in flight
+  // and raises no bin; it keeps its region and counts in the contact numbers
+  // (z = 0, as a rattler). A grain below the box floor held by contacts to
+  // anything but heap C on the collecting floor (glued in the outlet slot or
+  // under the box floor) is in no region. Off: bare outlines and positional
+  // regions.
+  bool contacts_complete = false;
   bool hann_window = false;       // raggedness spectrum window
   int histogram_bins = 40;        // contact length / overlap area histograms
   bool wall_contacts_in_length_statistics = false;
@@ -52,7 +55,6 @@ struct CraterAnalysisOptions {
 struct CraterMeasurements {
   CraterGeometry geometry;
   double diameter = 0.0;        // d (m)
-  int particle_count = 0;
   std::vector<int> labels;      // region of each particle (Region)
   HeightProfile profile_A, profile_outlet, profile_B, profile_C;
   SlopeMeasurement slope_A, slope_B;

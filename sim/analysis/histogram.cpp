@@ -19,7 +19,8 @@ double Histogram::density(int k) const {
 
 Histogram make_histogram(Span<double> values, double lo, double hi, int bins) {
   if (!(hi > lo) || bins < 1)
-    throw std::invalid_argument("make_histogram: need hi > lo and at least one bin");
+    throw std::invalid_argument("make_histogram: a range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                "] in " + std::to_string(bins) + " bins; expected hi > lo and at least one bin");
   Histogram h;
   h.lo = lo;
   h.width = (hi - lo) / bins;

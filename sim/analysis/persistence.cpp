@@ -131,6 +131,7 @@ PersistenceResult persistence(Span<Pair> start_contacts, Span<Pair> end_contacts
     ++f.pairs;
     f.kept += kept;
   };
+  std::vector<unsigned char> had_contact(n, 0), kept_one(n, 0);
   for (const Pair& p : start) {
     const bool still = std::binary_search(end.begin(), end.end(), p);
     const bool close = near(p);
@@ -140,6 +141,13 @@ PersistenceResult persistence(Span<Pair> start_contacts, Span<Pair> end_contacts
       count(r.contact_C, still);
       count(r.nearest_C, close);
     }
+    had_contact[p.first] = had_contact[p.second] = 1;
+    if (still) kept_one[p.first] = kept_one[p.second] = 1;
+  }
+  for (int k = 0; k < n; ++k) {
+    if (!had_contact[k]) continue;
+    count(r.particles_all, kept_one[k]);
+    if (static_cast<std::size_t>(k) < end_labels.size() && end_labels[k] == kRegionC) count(r.particles_C, kept_one[k]);
   }
   for (const Pair& p : second) {
     const bool close = near(p);

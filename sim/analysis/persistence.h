@@ -23,6 +23,12 @@
 //    |x_i - x_j| - (r_i + r_j) <= d.
 //  * Region C: the pairs whose two particles both carry label C at the end;
 //    "all": every start pair.
+//  * Counted over particles instead (Fig. 11's caption: "percentage of
+//    particles which were nearest neighbours at the start of the simulation
+//    and were still in contact at the end"): of the particles with a contact
+//    at the start, the fraction still in contact with at least one of their
+//    start partners at the end; for C, the particles labelled C at the end
+//    (their partners may be anywhere).
 #pragma once
 
 #include <vector>
@@ -32,13 +38,14 @@
 namespace polygran::analysis {
 
 struct PairFraction {
-  long long pairs = 0;  // pairs considered
+  long long pairs = 0;  // pairs considered (particles, for a count over particles)
   long long kept = 0;   // of them, satisfying the criterion at the end
   double fraction() const;  // kept / pairs, NaN for no pair
 };
 
 struct PersistenceResult {
   PairFraction contact_all, contact_C;            // start contacts still in contact
+  PairFraction particles_all, particles_C;        // particles still touching a start partner
   PairFraction nearest_all, nearest_C;            // start contacts with gap <= max_gap at the end
   PairFraction next_nearest_all, next_nearest_C;  // next-nearest with gap <= max_gap at the end
   double max_gap = 0.0;                           // m, the threshold used

@@ -203,18 +203,14 @@ HeapMeasurement measure_heap(const HeightProfile& profile, const SlopeOptions& o
   const int n = profile.size();
   const double w = profile.bin_width;
   double hmax = 0.0;
-  int first = -1, last = -1;
-  for (int k = 0; k < n; ++k) {
-    const double v = profile.height(k);
-    if (v > hmax) {
-      hmax = v;
-      first = last = k;
-    } else if (v == hmax && first >= 0) {
-      last = k;
-    }
-  }
-  if (first < 0 || bare(hmax, options.floor_threshold, w)) return h;
-  const int p = (first + last) / 2;
+  for (int k = 0; k < n; ++k) hmax = std::max(hmax, profile.height(k));
+  if (!(hmax > 0.0) || bare(hmax, options.floor_threshold, w)) return h;
+  // The peak: of several bins at the maximum, the middle one (a bin between
+  // two equal maxima may be lower than both).
+  std::vector<int> highest;
+  for (int k = 0; k < n; ++k)
+    if (profile.height(k) == hmax) highest.push_back(k);
+  const int p = highest[(highest.size() - 1) / 2];
   h.peak_bin = p;
   h.x_peak = profile.bin_centre(p);
   h.height = profile.height(p);

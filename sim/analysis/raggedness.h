@@ -41,9 +41,8 @@ struct PowerSpectrum {
   int samples = 0;             // N (for an average, the smaller N)
   std::vector<double> power;   // P_m, m = 0 .. floor(N/2), m^2
 
+  // Mode m has the wavenumber q_m = m in the paper's units of 1/l (Fig. 10).
   int size() const { return static_cast<int>(power.size()); }
-  // q_m in units of 1/l (= m).
-  double wavenumber(int m) const { return static_cast<double>(m); }
   // sum_{m >= 1} P_m: the mean square residual about its mean (m^2).
   double roughness_mean_square() const;
 };

@@ -117,6 +117,12 @@ void World::set_wall_active(int w, bool active) {
   forces_valid_ = false;
 }
 
+// The work of a step is cut into thread_count() shares, and the result
+// depends on the shares only, never on who does them. OpenMP may give a
+// parallel region fewer threads than num_threads asks for (OMP_DYNAMIC,
+// OMP_THREAD_LIMIT, a step inside another parallel region), so in each region
+// thread t takes the shares t, t + team size, ...: every share is done, by
+// whatever team there is.
 int World::thread_count() const {
   const int requested = settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
   // Below a few hundred particles a step is shorter than the cost of waking
@@ -135,21 +141,28 @@ std::string describe_particle(const Particles& p, int k) {
 }
 
 // The likely cause of an impossible contact or motion. Before any step the
-// bodies overlap as they were placed; later a time step too large for the
-// contact stiffness is the usual cause: a contact of stiffness about Y
-// oscillates with period 2 pi sqrt(m / Y), and the paper's dt is about a
-// tenth of sqrt(m / Y).
+// bodies overlap as they were placed. Later, a time step too large for the
+// contact stiffness is the usual cause: the stiffest contact (l = l_c, the
+// force law's stiffness Y) of two bodies of mass m oscillates at
+// omega = sqrt(2 Y / m); velocity Verlet follows it to a few per cent for
+// omega dt <= 0.3, dt <= 0.2 sqrt(m / Y) (the paper's dt has omega dt = 0.15),
+// and is unstable beyond omega dt = 2. A cohesion k_coh above Y pulls harder
+// than the overlap pushes back, which no time step mends.
 std::string likely_cause(const WorldSettings& s, double mass, bool before_any_step) {
   if (before_any_step) return "the bodies overlap as they were placed (the initial configuration)";
-  const double suggested = 0.1 * std::sqrt(mass / s.law.youngs_modulus);
+  const double Y = s.law.youngs_modulus;
+  const double suggested = 0.2 * std::sqrt(mass / Y);
   std::ostringstream os;
-  if (s.dt > suggested)
-    os << "the time step dt = " << s.dt << " s is likely too large for Y = " << s.law.youngs_modulus
-       << " N/m and mass " << mass << " kg (suggested dt <= " << suggested << " s)";
+  if (s.law.k_coh >= Y)
+    os << "the cohesion k_coh = " << s.law.k_coh << " N/m is not below Y = " << Y
+       << " N/m: the attraction outgrows the repulsion of the overlap (the paper's k_coh is at most 3.5e5 N/m, "
+       << "with Y = 1e7 N/m)";
+  else if (s.dt > suggested)
+    os << "the time step dt = " << s.dt << " s is likely too large for Y = " << Y << " N/m and mass " << mass
+       << " kg (suggested dt <= " << suggested << " s)";
   else
-    os << "the time step dt = " << s.dt << " s is within the suggested dt <= " << suggested
-       << " s for Y = " << s.law.youngs_modulus << " N/m and mass " << mass
-       << " kg: look for bodies given too high a speed or pushed into each other";
+    os << "the time step dt = " << s.dt << " s is within the suggested dt <= " << suggested << " s for Y = " << Y
+       << " N/m and mass " << mass << " kg: look for bodies given too high a speed or pushed into each other";
   return os.str();
 }
 
@@ -195,7 +208,7 @@ void World::evaluate_pairs(int begin, int end, double elapsed, ThreadScratch& sc
     c.force_on_j = f.force_on_j;
     c.couple_on_j = f.couple_on_j;
     c.spring = f.spring;
-    c.start_time = old ? old->start_time : time_;
+    c.start_time = old ? old->start_time : time_ + elapsed;  // the time of these positions
     if (!record_details_) return;
     ContactDetail& d = scratch.details[part].emplace_back();
     d.overlap_area = g.overlap_area;
@@ -415,20 +428,19 @@ void World::evaluate_forces(double elapsed) {
   bool failed = false;
 #pragma omp parallel num_threads(nt)
   {
-    const int t = omp_get_thread_num();
-    const int begin = pair_share_[t], end = pair_share_[t + 1];
-    if (rebuild) {
-      neighbours_.build(particles_.position, particles_.radius);
-      find_near_walls(begin, end);  // the particles this thread evaluates below
+    if (rebuild) neighbours_.build(particles_.position, particles_.radius);
+    for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+      const int begin = pair_share_[t], end = pair_share_[t + 1];
+      if (rebuild) find_near_walls(begin, end);  // the particles this share evaluates below
+      ThreadScratch& s = scratch_[t];
+      for (const Part part : {kPairs, kWalls}) {
+        s.list[part].clear();
+        s.details[part].clear();
+      }
+      s.pair_j.clear();
+      s.error.clear();
+      evaluate_pairs(begin, end, elapsed, s);
     }
-    ThreadScratch& s = scratch_[t];
-    for (const Part part : {kPairs, kWalls}) {
-      s.list[part].clear();
-      s.details[part].clear();
-    }
-    s.pair_j.clear();
-    s.error.clear();
-    evaluate_pairs(begin, end, elapsed, s);
 #pragma omp barrier
 #pragma omp single
     {
@@ -440,14 +452,18 @@ void World::evaluate_forces(double elapsed) {
     }
     // (`failed` is the same for every thread: all or none meet the barriers.)
     if (!failed) {
-      gather_share(contacts_, kPairs, t, begin, end);
-      gather_share(wall_contacts_, kWalls, t, begin, end);
+      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+        gather_share(contacts_, kPairs, t, pair_share_[t], pair_share_[t + 1]);
+        gather_share(wall_contacts_, kWalls, t, pair_share_[t], pair_share_[t + 1]);
+      }
 #pragma omp barrier
 #pragma omp single
       index_incoming();
-      int first, last;
-      thread_share(n, t, nt, first, last);
-      accumulate(first, last);
+      for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+        int first, last;
+        thread_share(n, t, nt, first, last);
+        accumulate(first, last);
+      }
     }
   }
   for (const ThreadScratch& s : scratch_)
@@ -479,17 +495,16 @@ void World::step() {
   const int nt = thread_count();
   const double dt = settings_.dt;
 #pragma omp parallel num_threads(nt)
-  {
+  for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
     int begin, end;
-    thread_share(n, omp_get_thread_num(), nt, begin, end);
+    thread_share(n, t, nt, begin, end);
     kick(particles_, begin, end, 0.5 * dt);
     drift(particles_, begin, end, dt);
     place_corners(particles_, begin, end);
   }
   evaluate_forces(dt);  // leaves every scratch error empty, or throws
 #pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
+  for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
     int begin, end;
     thread_share(n, t, nt, begin, end);
     kick(particles_, begin, end, 0.5 * dt);

@@ -48,26 +48,13 @@ ContactForces contact_forces(const Overlap& g, const BodyMotion& i, const BodyMo
   f.normal_force = std::max(elastic + damping, 0.0);
   f.cohesive_force = cohesive_force(law.k_coh, g.contact_length);
 
-  // Cundall-Strack: the tangential spring is loaded incrementally by the
-  // relative tangential displacement, with stiffness proportional to the
-  // normal contact stiffness Y l / l_c, plus a viscous part.
-  const double k_t = law.tangential_stiffness_ratio * law.youngs_modulus * g.contact_length / l_c;
-  const double v_t = v_rel.dot(t);
-  const double loaded = spring - k_t * v_t * dt;
-  const double viscous = -law.tangential_damping * std::sqrt(m_red * k_t) * v_t;
-  double tangential = loaded + viscous;
-  // Coulomb's limit on the pressure of the contact (the repulsive part): a
-  // cohesive contact at zero net load is still pressed by Y A / l_c.
-  const double limit = law.mu * f.normal_force;
-  f.sliding = std::abs(tangential) > limit;
-  if (f.sliding) {
-    tangential = std::copysign(limit, tangential);
-    f.spring = tangential;  // the spring is reset to the sliding force
-  } else {
-    f.spring = loaded;  // the viscous part is not stored
-  }
-  f.tangential_force = tangential;
-  f.force_on_j = (f.normal_force - f.cohesive_force) * n + tangential * t;
+  const double k_t = tangential_stiffness(law.tangential_stiffness_ratio, law.youngs_modulus, g.contact_length, l_c);
+  const TangentialForce tangential =
+      tangential_force(spring, k_t, law.tangential_damping, m_red, v_rel.dot(t), dt, law.mu * f.normal_force);
+  f.tangential_force = tangential.force;
+  f.spring = tangential.spring;
+  f.sliding = tangential.sliding;
+  f.force_on_j = (f.normal_force - f.cohesive_force) * n + tangential.force * t;
   f.couple_on_j = law.damping_couple
                       ? normal_damping_couple(law.normal_damping, law.youngs_modulus, m_red, g.contact_length,
                                               l_c, j.angular_velocity - i.angular_velocity, f.normal_force)

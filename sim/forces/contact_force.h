@@ -95,6 +95,37 @@ inline double cohesive_force(double k_coh, double contact_length) {
   return k_coh * contact_length;
 }
 
+// Cundall-Strack friction. The tangential spring (N) is loaded incrementally
+// by the relative tangential displacement v_t dt, with stiffness k_t (N/m),
+// plus a viscous part -gamma_t sqrt(m_red k_t) v_t that is not stored. The sum
+// is capped at Coulomb's limit mu N (N the repulsive part of the normal
+// force: a cohesive contact at zero net load is still pressed by Y A / l_c);
+// at the limit the contact slides and the spring is reset to the sliding
+// force. dt is the time since the spring was last loaded (0 for a
+// re-evaluation of an unchanged configuration).
+struct TangentialForce {
+  double force;   // N along perp(normal), as applied
+  double spring;  // N, carried to the next step
+  bool sliding;
+};
+
+inline TangentialForce tangential_force(double spring, double k_t, double gamma_t, double m_red, double v_t,
+                                        double dt, double coulomb_limit) {
+  const double loaded = spring - k_t * v_t * dt;
+  const double viscous = -gamma_t * std::sqrt(m_red * k_t) * v_t;
+  const double total = loaded + viscous;
+  if (std::abs(total) > coulomb_limit) {
+    const double sliding = std::copysign(coulomb_limit, total);
+    return {sliding, sliding, true};
+  }
+  return {total, loaded, false};
+}
+
+// The tangential stiffness: a fraction of the normal contact stiffness Y l / l_c.
+inline double tangential_stiffness(double ratio, double youngs_modulus, double contact_length, double l_c) {
+  return ratio * youngs_modulus * contact_length / l_c;
+}
+
 // Motion of a body as the law sees it: velocity, angular velocity, centre of
 // mass, reduced-mass inputs.
 struct BodyMotion {

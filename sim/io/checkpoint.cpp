@@ -75,6 +75,7 @@ void put_contacts(Out& out, const ContactList& list) {
     out.vec2(c.force_on_j);
     out.pod(c.spring);
     out.pod(c.start_time);
+    out.pod(c.couple_on_j);
   }
   out.array(list.first);
   out.array(list.count);
@@ -168,7 +169,7 @@ class In {
 };
 
 // Sizes of one serialised contact and of its details.
-constexpr std::size_t kContactBytes = 2 * 4 + 2 * 16 + 2 * 8;
+constexpr std::size_t kContactBytes = 2 * 4 + 2 * 16 + 3 * 8;
 constexpr std::size_t kDetailBytes = 2 * 8 + 3 * 16 + 3 * 8 + 1;
 
 void get_contacts(In& in, ContactList& list) {
@@ -181,6 +182,7 @@ void get_contacts(In& in, ContactList& list) {
     c.force_on_j = in.vec2("contact");
     c.spring = in.pod<double>("contact");
     c.start_time = in.pod<double>("contact");
+    c.couple_on_j = in.pod<double>("contact");
   }
   in.array(list.first, "contact index");
   in.array(list.count, "contact index");
@@ -237,17 +239,19 @@ void validate(const Checkpoint& c, In& in) {
             std::to_string(p.polar_angle.size()) + " polar angles and " +
             std::to_string(p.world_corners.size()) + " world corners, expected equal counts");
   for (std::size_t k = 0; k < n; ++k)
-    if (p.corner_count[k] < 3 || p.corner_begin[k] < 0 ||
+    if (p.corner_count[k] < 3 || p.corner_count[k] > kMaxCorners || p.corner_begin[k] < 0 ||
         static_cast<std::size_t>(p.corner_begin[k]) + p.corner_count[k] > m)
       in.fail("inconsistent contents: particle " + std::to_string(k) + " has corners [" +
               std::to_string(p.corner_begin[k]) + ", +" + std::to_string(p.corner_count[k]) +
-              "), expected at least 3 within the " + std::to_string(m) + " stored corners");
+              "), expected 3 to " + std::to_string(kMaxCorners) + " within the " + std::to_string(m) +
+              " stored corners");
   for (std::size_t w = 0; w < c.walls.size(); ++w)
-    if (c.walls[w].corners.size() < 3 || c.walls[w].polar_angle.size() != c.walls[w].corners.size())
+    if (c.walls[w].corners.size() < 3 || c.walls[w].corners.size() > std::size_t(kMaxCorners) ||
+        c.walls[w].polar_angle.size() != c.walls[w].corners.size())
       in.fail("inconsistent contents: wall " + std::to_string(w) + " has " +
               std::to_string(c.walls[w].corners.size()) + " corners and " +
-              std::to_string(c.walls[w].polar_angle.size()) +
-              " polar angles, expected at least 3 and as many");
+              std::to_string(c.walls[w].polar_angle.size()) + " polar angles, expected 3 to " +
+              std::to_string(kMaxCorners) + " and as many");
   auto check_list = [&](const ContactList& list, std::size_t j_limit, const char* name) {
     if (!(list.first.empty() && list.count.empty() && list.items.empty()) &&
         (list.first.size() != n || list.count.size() != n))

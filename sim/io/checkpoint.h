@@ -31,7 +31,8 @@ namespace polygran {
 
 // 2: contact details apart from the contacts, and optional.
 // 3: the damping couple's switch among the settings.
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// 4: each contact's damping couple (the whole contact record is saved).
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 inline constexpr char kCheckpointMagic[9] = "PGRNCKPT";
 
 // A checkpoint that cannot be loaded: missing, of another format version,

@@ -65,7 +65,7 @@ analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::Outf
 // without the grains in flight (docs/metrics.md, Regions).
 analysis::CraterAnalysisOptions run_crater_options() {
   analysis::CraterAnalysisOptions o;
-  o.outlines_skip_grains_in_flight = true;
+  o.contacts_complete = true;
   return o;
 }
 

@@ -10,6 +10,8 @@
 
 #include <toml++/toml.h>
 
+#include "geometry/polygon.h"
+
 namespace polygran {
 
 namespace {
@@ -56,8 +58,10 @@ std::vector<KeySpec> make_registry() {
       integer("output.compression_level", 0, 0, 9,
               "zlib compression of the .vtp frames: 0 the run-length strategy (fastest, about 15% "
               "larger), 1 (fast) to 9 (smallest)."),
-      boolean("output.analysis", true, "Analyse the final state (metrics.json and CSV files)."),
-      boolean("output.figures", true, "Render the figures of the final state (figures/*.png)."),
+      boolean("output.analysis", true,
+              "Analyse the final state (metrics.json and CSV files). A sweep needs it (its table is made of the metrics)."),
+      boolean("output.figures", true,
+              "Render the figures of the final state (figures/*.png); for a sweep, the plots of its table."),
 
       real("law.youngs_modulus", 1e7, 0.0, kInf, "N/m",
            "Young's modulus Y of the 2D elastic force Y A / l_c (paper: 1e7).", true),
@@ -460,6 +464,18 @@ void check_consistency(const Config& c) {
     throw ConfigError(c.source + ": [[free.particle]] and [[free.wall]] tables are read by run.scene = "
                       "\"free\" only, and run.scene is \"" + c.text("run.scene") +
                       "\"; expected them removed, or run.scene = \"free\"");
+  // Bodies the World would refuse, named by their table (the World numbers
+  // them from 0).
+  for (const auto* bodies : {&c.free_particles, &c.free_walls})
+    for (std::size_t k = 0; k < bodies->size(); ++k) {
+      const std::string what = std::string(bodies == &c.free_walls ? "[[free.wall]]" : "[[free.particle]]") +
+                               " number " + std::to_string(k + 1);
+      try {
+        check_convex_ccw((*bodies)[k].corners, what);
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(c.source + ": " + e.what());
+      }
+    }
   // A particle launched faster than the blow-up limit would stop the run at
   // its first step, after its folder was written.
   for (std::size_t k = 0; k < c.free_particles.size(); ++k) {

@@ -111,7 +111,16 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
   r.run_dir_ = run_dir;
   r.world_ = std::make_unique<World>(config.world_settings());
   r.crater_ = build_scene(config, *r.world_);
-  r.world_->compute_forces();  // an impossible start (overlapping bodies) fails here, before any file
+  // An impossible start (bodies placed overlapping too deeply) is the
+  // configuration's fault, found before any file is written.
+  try {
+    r.world_->compute_forces();
+  } catch (const SimulationError& e) {
+    throw ConfigError(config.source + ": the scene cannot start: " + e.what() +
+                      (config.text("run.scene") == "free"
+                           ? " (particle k is the k+1-th [[free.particle]] table, wall w the w+1-th [[free.wall]])"
+                           : ""));
+  }
   r.experiment_ = make_experiment(config, r.crater_);
   if (fs::exists(run_dir / "series.pvd") || fs::exists(run_dir / "checkpoint.pgc"))
     throw ConfigError(run_dir.string() +
@@ -320,10 +329,12 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
     FrameExtras extras;
     std::vector<std::int32_t> regions;
     if (crater_ && config_.text("run.scene") == "crater") {
+      analysis::CraterAnalysisOptions o;
+      o.contacts_complete = true;  // the World's contacts are all of them: regions as metrics.json has them
       const analysis::CraterMeasurements m = analysis::measure_crater(
           analysis::grains_view(w.particles()),
           analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
-          crater_->geometry);
+          crater_->geometry, o);
       regions.assign(m.labels.begin(), m.labels.end());
       extras.particle_arrays.push_back(ExtraArray::of("region", regions));
     }

@@ -104,6 +104,15 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
     r.dir = out / sweep_run_name(spec.key, v);
     result.runs.push_back(r);
   }
+  // Its table is made of the runs' metrics.
+  if (!configs.front().boolean("output.analysis"))
+    throw ConfigError("output.analysis = false: a sweep's table (sweep.csv) is made of its runs' metrics; "
+                      "expected output.analysis = true (the default) for a sweep");
+  // Runs of an earlier sweep continue only if they were made with these
+  // settings. All are checked before anything is written, so that a refused
+  // sweep leaves its folder as it was, table included.
+  for (std::size_t k = 0; k < configs.size(); ++k)
+    if (fs::exists(result.runs[k].dir / "checkpoint.pgc")) Run::check_made_with(configs[k], result.runs[k].dir);
   fs::create_directories(out);
   install_interrupt_handlers();
   std::atomic<std::size_t> next{0};
@@ -120,16 +129,13 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
     for (std::size_t k = next++; k < configs.size(); k = next++) {
       SweepRun& r = result.runs[k];
       try {
-        // A run of an earlier sweep continues, if it was made with these
-        // settings: whether it finished is its checkpoint's to say (a
+        // A run of an earlier sweep (made with these settings, checked
+        // above) continues: whether it finished is its checkpoint's to say (a
         // metrics.json may come from `analyze` of an interrupted run).
         const bool earlier = fs::exists(r.dir / "checkpoint.pgc");
-        if (earlier) {
-          Run::check_made_with(configs[k], r.dir);
-          // The keys that may differ (run.threads, output.*) take the values
-          // asked for now, as an edited config.toml does for `resume`.
-          write_file_atomically(r.dir / "config.toml", to_toml(configs[k]));
-        }
+        // The keys that may differ (run.threads, output.*) take the values
+        // asked for now, as an edited config.toml does for `resume`.
+        if (earlier) write_file_atomically(r.dir / "config.toml", to_toml(configs[k]));
         Run run = earlier ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
         if (run.experiment().done() && fs::exists(r.dir / "metrics.json")) {
           r.finished = true;

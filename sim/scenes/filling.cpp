@@ -58,7 +58,7 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   if (grid.slots(0, y, lo, hi) < 1)
     throw std::invalid_argument("filling: a region of width " +
                                 message_number(region.x_max - region.x_min) +
-                                " m holds no particle of diameter " + message_number(2 * r_max) +
+                                " m holds no particle of the largest diameter, " + message_number(2 * r_max) +
                                 " m; expected a width of at least " + message_number(pitch) + " m");
   // Counted before any is added: a scene too large for the World's limit is
   // refused at once, not after filling the memory.
@@ -66,7 +66,7 @@ int fill_rows(World& world, const ParticleSpec& spec, const FillRegion& region, 
   for (int row = 0; row < region.rows; ++row) count += grid.slots(row, y, lo, hi);
   const std::int64_t limit = world.settings().max_particles;
   if (world.particles().size() + count > limit)
-    throw std::length_error("filling: " + std::to_string(region.rows) + " rows of particles of diameter " +
+    throw std::length_error("filling: " + std::to_string(region.rows) + " rows of particles of largest diameter " +
                             message_number(2 * r_max) + " m would add " + std::to_string(count) +
                             " particles to the " + std::to_string(world.particles().size()) + " there, " +
                             std::to_string(world.particles().size() + count) +

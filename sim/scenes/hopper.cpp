@@ -51,21 +51,23 @@ CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
   world.add_wall("enclosure top", rectangle(-half_collect - t, lid, half_collect + t, lid + t));
 
   const double pitch = 2.1 * max_radius(c.particles);
-  FillRegion region{-0.5 * w, 0.5 * w, 0.0, static_cast<int>(std::floor(c.fill_height * d / pitch)),
-                    c.rows_per_layer, cot, cot};
-  if (first_row_slots(c.particles, region) < 1) {
-    // The outlet is narrower than a particle: start the filling higher up,
-    // where the walls have opened to three pitches.
-    int skipped = 1;
-    for (;; ++skipped) {
-      region.x_min = -0.5 * w - cot * skipped * pitch;
-      region.x_max = 0.5 * w + cot * skipped * pitch;
-      region.y_min = skipped * pitch;
-      region.rows = std::max(1, static_cast<int>(std::floor(c.fill_height * d / pitch)) - skipped);
-      if (region.x_max - region.x_min >= 3.0 * pitch || skipped > 1000) break;
-    }
-    require(cot > 0.0 && skipped <= 1000, "outlet_width",
-            "vertical walls around an outlet narrower than a particle hold no filling");
+  const int rows = static_cast<int>(std::floor(c.fill_height * d / pitch));
+  FillRegion region{-0.5 * w, 0.5 * w, 0.0, rows, c.rows_per_layer, cot, cot};
+  // An outlet narrower than a particle: the filling starts higher up, at the
+  // first row where the walls have opened wide enough for one.
+  for (int skipped = 1; first_row_slots(c.particles, region) < 1; ++skipped) {
+    require(cot > 0.0, "outlet_width",
+            "vertical walls around an outlet of " + message_number(c.outlet_width) +
+                " d, narrower than a particle, hold no filling; expected a wider outlet or inclined walls");
+    require(skipped < rows, "outlet_width",
+            "an outlet of " + message_number(c.outlet_width) + " d between walls at " +
+                message_number(c.wall_angle) + " degrees opens wide enough for a particle only above the " +
+                "filling height of " + message_number(c.fill_height) +
+                " d; expected a wider outlet, flatter walls or a higher filling");
+    region.x_min = -0.5 * w - cot * skipped * pitch;
+    region.x_max = 0.5 * w + cot * skipped * pitch;
+    region.y_min = skipped * pitch;
+    region.rows = rows - skipped;
   }
   scene.particle_count = fill_rows(world, c.particles, region, rng);
   scene.diameter = d;

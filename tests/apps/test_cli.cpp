@@ -144,9 +144,10 @@ class UsageErrorExit : public ::testing::TestWithParam<UsageCase> {};
 
 TEST_P(UsageErrorExit, IsTwoWithAMessageNamingTheProblem) {
   const UsageCase& c = GetParam();
+  const fs::path out = scratch(std::string("usage_") + c.name + "_out");
   const std::map<std::string, std::string> fill = {
       {"{config}", quote(write_config(std::string("usage_") + c.name, c.config).string())},
-      {"{out}", quote(scratch(std::string("usage_") + c.name + "_out").string())},
+      {"{out}", quote(out.string())},
       {"{missing}", quote(scratch(std::string("usage_") + c.name + "_missing").string())}};
   std::string args = c.args;
   for (const auto& [key, value] : fill)
@@ -154,6 +155,10 @@ TEST_P(UsageErrorExit, IsTwoWithAMessageNamingTheProblem) {
   const Result r = polygran(args);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
   for (const std::string& e : c.expected) EXPECT_NE(r.output.find(e), std::string::npos) << r.output << "\nlacks: " << e;
+  // Refused before anything was written.
+  if (std::string(c.args).find("{out}") != std::string::npos) {
+    EXPECT_FALSE(fs::exists(out)) << "a refused run left its folder";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -167,7 +172,14 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"run_folder_does_not_exist", "analyze {missing}", "", {"Directory does not exist"}},
         UsageCase{"bad_config_key", "run {config} --out {out}", "[law]\nfriction = 0.5\n", {"law.friction", "did you mean"}},
         UsageCase{"bad_set", "run {config} --set law.k_coh --out {out}", "", {"--set law.k_coh", "expected key=value"}},
-        UsageCase{"empty_out", "run {config} --out ''", "", {"--out", "empty name"}}),
+        UsageCase{"empty_out", "run {config} --out ''", "", {"--out", "empty name"}},
+        UsageCase{"clockwise_free_particle", "run {config} --out {out}",
+                  "[run]\nscene = \"free\"\n[[free.particle]]\npoints = [[0.0, 0.0], [0.0, 1e-3], [1e-3, 0.0]]\n",
+                  {"[[free.particle]] number 1", "clockwise"}},
+        UsageCase{"free_particles_placed_one_inside_the_other", "run {config} --out {out}",
+                  "[run]\nscene = \"free\"\n[[free.particle]]\ncorners = 15\nradius = 1e-3\ncentre = [0.0, 0.0]\n"
+                  "[[free.particle]]\ncorners = 15\nradius = 0.5e-3\ncentre = [0.0, 0.0]\n",
+                  {"the scene cannot start", "inside the other", "k+1-th [[free.particle]]"}}),
     [](const ::testing::TestParamInfo<UsageCase>& i) { return std::string(i.param.name); });
 
 TEST(Cli, HelpExitsWithZero) {
@@ -326,26 +338,26 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_NE(again.output.find("law.k_coh=0: kept (already finished)"), std::string::npos) << again.output;
   EXPECT_NE(again.output.find("law.k_coh=2e3: kept (already finished)"), std::string::npos) << again.output;
   EXPECT_EQ(read(out / "sweep.csv"), first_table);
-  // Run again with other settings: refused, naming the key, the runs untouched.
+  // Run again with other settings: refused before anything is written,
+  // naming the key; the runs and the table untouched.
   const std::string run_config = read(out / "law.k_coh=0" / "config.toml");
   const Result other = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " +
                                 quote(out.string()) + " --set law.mu=0.1");
   EXPECT_EQ(other.exit_code, 2) << other.output;
   EXPECT_NE(other.output.find("law.mu = 0.1, the run was started with 0.6"), std::string::npos) << other.output;
   EXPECT_EQ(read(out / "law.k_coh=0" / "config.toml"), run_config);
-  {  // The refused runs' rows hold no metrics (their metrics.json is of the earlier sweep).
-    std::istringstream refused(read(out / "sweep.csv"));
-    std::string line;
-    std::getline(refused, line);
-    while (std::getline(refused, line)) {
-      std::stringstream fields(line);
-      int k = 0;
-      for (std::string f; std::getline(fields, f, ','); ++k)
-        if (k >= 2) {
-          EXPECT_EQ(f, "nan") << line;
-        }
-    }
+  EXPECT_EQ(read(out / "sweep.csv"), first_table);
+  for (const char* command : {"resume ", "analyze "}) {
+    const Result r = polygran(command + quote(out.string()));
+    EXPECT_EQ(r.exit_code, 2) << command << r.output;
+    EXPECT_NE(r.output.find("a sweep folder"), std::string::npos) << r.output;
   }
+  // A sweep without analysis would have no table: refused.
+  const Result unanalysed = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " +
+                                     quote(scratch("sweep_unanalysed").string()) + " --set output.analysis=false");
+  EXPECT_EQ(unanalysed.exit_code, 2) << unanalysed.output;
+  EXPECT_NE(unanalysed.output.find("output.analysis = false"), std::string::npos) << unanalysed.output;
+  EXPECT_FALSE(fs::exists(scratch("sweep_unanalysed") / "law.k_coh=0")) << "a refused sweep started a run";
   if (polygran("render --help").exit_code == 0) {  // built with the vis layer
     const Result render = polygran("render " + quote(out.string()) + " --what crater");
     EXPECT_EQ(render.exit_code, 2) << "a sweep folder's plots take no --what\n" << render.output;
@@ -470,6 +482,13 @@ figures = false
   const Result changed = polygran("sweep " + quote(other.string()) + " --vary run.seed=1,2 --out " + quote(sweep.string()));
   EXPECT_EQ(changed.exit_code, 2) << changed.output;
   EXPECT_NE(changed.output.find("bodies differ"), std::string::npos) << changed.output;
+  // A sweep of free bodies has no crater plots: render of its folder says so.
+  if (polygran("render --help").exit_code == 0) {
+    const Result render = polygran("render " + quote(sweep.string()));
+    EXPECT_EQ(render.exit_code, 2) << render.output;
+    EXPECT_NE(render.output.find("has no crater columns"), std::string::npos) << render.output;
+    EXPECT_FALSE(fs::exists(sweep / "figures"));
+  }
 }
 
 // A figure a run cannot have, asked for by name, is a usage error (2), and

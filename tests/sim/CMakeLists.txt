@@ -1,5 +1,6 @@
 add_subdirectory(geometry)
 add_subdirectory(contacts)
+add_subdirectory(core)
 add_subdirectory(forces)
 add_subdirectory(analysis)
 add_subdirectory(io)

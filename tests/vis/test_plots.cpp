@@ -15,8 +15,9 @@ namespace {
 
 const char* kSweep =
     "# a sweep: one row per run\n"
-    "k_coh[N/m],angle_A[deg],angle_B[deg],angle_C[deg],contact_length[d],contacts_per_particle,"
-    "persistence_C,series\n"
+    "k_coh_configured[N/m],angle_of_repose_A[deg],angle_of_repose_B[deg],angle_of_repose_C[deg],"
+    "contact_length_mean[d],contacts_per_particle_ABC,"
+    "contact_persistence_C,series\n"
     "0,21,22,15,0.010,3.9,0.20,poly15\n"
     "5e4,23,24,17,0.020,4.0,0.30,poly15\n"
     "1e5,26,27,19,0.031,4.2,0.41,poly15\n"
@@ -87,12 +88,13 @@ TEST(Csv, ReadsFilesAndComplainsAboutMissingOnes) {
 
 TEST(Csv, SeriesGroupedByAColumn) {
   const Table t = parse_csv(kSweep);
-  const auto s = table_series(t, "k_coh", {"angle_C"}, {}, PlotSeries::Style::Points, "series");
+  const auto s = table_series(t, "k_coh_configured", {"angle_of_repose_C"}, {}, PlotSeries::Style::Points, "series");
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[0].label, "poly15");
   EXPECT_EQ(s[0].x.size(), 5u);
   EXPECT_EQ(s[1].x.size(), 2u);  // the nan row is skipped
-  const auto two = table_series(t, "k_coh", {"angle_A", "angle_B"}, {"A", "B"}, PlotSeries::Style::Points);
+  const auto two = table_series(t, "k_coh_configured", {"angle_of_repose_A", "angle_of_repose_B"}, {"A", "B"},
+                                PlotSeries::Style::Points);
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[1].label, "B");
   EXPECT_EQ(two[1].y.size(), 8u);
@@ -193,7 +195,7 @@ TEST(DegenerateAxis, DataWithSpreadAndLogAxesAreAsBefore) {
 
 // Fig. 11 of a sweep in which no neighbour stayed in contact: 0..100 %.
 TEST(Plots, PersistenceAllZeroRendersItsMarkers) {
-  const Table t = parse_csv("k_coh[N/m],persistence_C\n0,0\n1e5,0\n2e5,0\n");
+  const Table t = parse_csv("k_coh_configured[N/m],contact_persistence_C\n0,0\n1e5,0\n2e5,0\n");
   const Figure f = plot_persistence(t, {}, small());
   save_png(f, test::scratch_dir("persistence_all_zero") / "fig11.png");
   EXPECT_GT(count_near(f, palette::series(0)), 30);

@@ -395,6 +395,18 @@ TEST(ForceChains, WidthIsProportionalToNormalForce) {
   EXPECT_NEAR(w2 / w1, 2.0, 0.25);
 }
 
+TEST(ForceChains, ContactsWithoutNormalForcesAreRefusedNamingTheArray) {
+  FrameData f = two_chains(1.0, 2.0);
+  f.frame = 7;
+  f.contacts->GetCellData()->RemoveArray("normal_force");
+  try {
+    render_force_chains(f, small());
+    FAIL() << "contacts without forces were drawn";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 7 have no cell array 'normal_force'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ForceChains, FixedReferenceForceScalesWidths) {
   FigureOptions o = small(600);
   o.multisamples = 0;

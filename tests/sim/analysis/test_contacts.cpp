@@ -85,6 +85,17 @@ TEST_F(CoordinationFixture, ContactsPerParticleCountBothEndsAndWalls) {
   EXPECT_EQ(contacts_per_particle(6, contacts, false), (std::vector<int>{2, 2, 3, 2, 1, 0}));
 }
 
+TEST_F(CoordinationFixture, AContactNamingAParticleThatIsNotThereIsRefused) {
+  try {
+    contacts.push_back({2, 6, 0, 0});
+    contacts_per_particle(6, contacts);
+    FAIL() << "a contact with particle 6 of 6 was counted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("names particle 6; expected an index below the 6 particles"),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST_F(CoordinationFixture, MeanPerRegionAndOverABC) {
   const CoordinationStatistics s = coordination_statistics(labels, contacts);
   EXPECT_EQ(s.A.particles, 2);

@@ -66,6 +66,28 @@ TEST_F(PersistenceFixture, FractionOfStartContactsStillInContact) {
   EXPECT_DOUBLE_EQ(r.contact_C.fraction(), 0.5);
 }
 
+// Counted over particles (Fig. 11's caption): the fixture's end contacts keep
+// a bond of every particle (0-1, 2-3, 4-5): all of them. With only (0, 1)
+// kept (and (1, 3), no start pair), particles 0 and 1 keep one: 2 of 6, and
+// of the four in C, 2 (while 1 of 5 pairs and 1 of the 4 C pairs survive).
+TEST_F(PersistenceFixture, FractionOfParticlesStillTouchingAStartPartner) {
+  const PersistenceResult all_kept = persistence(start_pairs, end_pairs, end.view(), labels, d);
+  EXPECT_EQ(all_kept.particles_all.pairs, 6);
+  EXPECT_DOUBLE_EQ(all_kept.particles_all.fraction(), 1.0);
+  EXPECT_DOUBLE_EQ(all_kept.particles_C.fraction(), 1.0);
+  const std::vector<Pair> few = {{1, 0}, {1, 3}};
+  const PersistenceResult r = persistence(start_pairs, few, end.view(), labels, d);
+  EXPECT_EQ(r.particles_all.kept, 2);
+  EXPECT_DOUBLE_EQ(r.particles_all.fraction(), 2.0 / 6.0);
+  EXPECT_EQ(r.particles_C.pairs, 4);
+  EXPECT_DOUBLE_EQ(r.particles_C.fraction(), 0.5);
+  EXPECT_DOUBLE_EQ(r.contact_all.fraction(), 0.2);
+  EXPECT_DOUBLE_EQ(r.contact_C.fraction(), 0.25);
+  // A particle with no contact at the start is not counted.
+  const std::vector<Pair> ring_only = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  EXPECT_EQ(persistence(ring_only, few, end.view(), labels, d).particles_all.pairs, 4);
+}
+
 TEST_F(PersistenceFixture, NeighboursWithinOneDiameterAtTheEnd) {
   const PersistenceResult r = persistence(start_pairs, end_pairs, end.view(), labels, d);
   EXPECT_DOUBLE_EQ(r.max_gap, d);

@@ -287,6 +287,26 @@ INSTANTIATE_TEST_SUITE_P(Crater, HeapAngleTest,
 
 // --- The whole crater ------------------------------------------------------------
 
+// Of several bins at the maximum height the peak is the middle one, which is
+// itself at the maximum (the bin half-way between two maxima may be a dip).
+TEST(MeasureHeap, PeakOfSeveralEqualMaximaIsTheMiddleOneOfThem) {
+  struct Case {
+    std::vector<double> top;
+    int peak;
+  };
+  for (const Case& c : {Case{{1, 2, 3, 1, 3, 2, 1}, 2}, Case{{3, 1, 3, 1, 3}, 2}, Case{{1, 3, 3, 3, 3, 1}, 2},
+                        Case{{0, 1, 4, 2, 1}, 2}}) {
+    HeightProfile prof;
+    prof.x_begin = 0.0;
+    prof.bin_width = 1.0;
+    prof.base = 0.0;
+    prof.top = c.top;
+    const HeapMeasurement h = measure_heap(prof);
+    EXPECT_EQ(h.peak_bin, c.peak) << ::testing::PrintToString(c.top);
+    EXPECT_EQ(h.height, *std::max_element(c.top.begin(), c.top.end())) << ::testing::PrintToString(c.top);
+  }
+}
+
 TEST(MeasureCrater, TriangularSlopesAndHeapGiveTheirAngles) {
   const CraterGeometry g = test_crater();
   const double d = 0.004, w = 0.5 * d;  // bins: 45 in A and in B, 100 in C
@@ -338,7 +358,7 @@ TEST(MeasureCrater, AGrainInFlightRaisesNoOutlineBin) {
   const int grain = falling.add(test::square(Vec2(0.1 - 3 * w, g.y_collect + Hc + 4 * d), d));
   CraterAnalysisOptions o;
   o.diameter = d;
-  o.outlines_skip_grains_in_flight = true;
+  o.contacts_complete = true;
   const CraterMeasurements alone = measure_crater(heap.view(), on_floor, g, o);
   const CraterMeasurements with = measure_crater(falling.view(), on_floor, g, o);
   EXPECT_EQ(with.labels[grain], kRegionC);
@@ -348,9 +368,51 @@ TEST(MeasureCrater, AGrainInFlightRaisesNoOutlineBin) {
   EXPECT_EQ(with.heap_C.x_peak, alone.heap_C.x_peak);
   EXPECT_EQ(with.heap_C.angle, alone.heap_C.angle);
   EXPECT_NEAR(alone.heap_C.height, Hc, 1e-12);
-  o.outlines_skip_grains_in_flight = false;
+  o.contacts_complete = false;
   const CraterMeasurements bare = measure_crater(falling.view(), on_floor, g, o);
   EXPECT_NEAR(bare.heap_C.height, Hc + 4.5 * d, 1e-12);
+}
+
+// Heap C rests on the collecting floor (paper Section 5: cohesion glues
+// grains to the bottom of the outlet). A grain glued in the outlet slot or
+// under the box floor, held there by its contact with the wall, is in no
+// region and raises no bin of C; a grain resting on the heap is part of it.
+TEST(MeasureCrater, GrainsGluedInTheOutletOrUnderTheFloorAreNotPartOfHeapC) {
+  const CraterGeometry g = test_crater();
+  const double d = 0.004, w = 0.5 * d;
+  const double Lc = 20.5 * w, Hc = Lc * std::tan(deg2rad(25));
+  const double x_peak = 0.1 + 0.5 * w;
+  PolygonSoup heap;
+  heap.add(test::heap_triangle(x_peak, g.y_collect, Lc, Lc, Hc));
+  CraterAnalysisOptions o;
+  o.diameter = d;
+  o.contacts_complete = true;
+  const CraterMeasurements alone = measure_crater(heap.view(), std::vector<ContactSample>{{0, -1, 0, 0}}, g, o);
+  ASSERT_NEAR(alone.heap_C.height, Hc, 1e-12);
+
+  PolygonSoup glued = heap;
+  const int in_slot = glued.add(test::square(Vec2(g.x_outlet_left + 0.5 * d, g.y_floor - 0.5 * d), d));
+  const int under_floor = glued.add(test::square(Vec2(0.085, g.y_floor - 2.5 * d), d));
+  const int on_heap = glued.add(test::square(Vec2(x_peak, g.y_collect + Hc + 0.5 * d - 1e-5), d));
+  const std::vector<ContactSample> contacts = {
+      {0, -1, 0, 0}, {in_slot, -2, 0, 0}, {under_floor, -3, 0, 0}, {0, on_heap, 0, 0}};
+  for (const bool reversed : {false, true}) {  // the order of a pair's indices does not matter
+    std::vector<ContactSample> c = contacts;
+    if (reversed) std::swap(c.back().i, c.back().j);
+    const CraterMeasurements m = measure_crater(glued.view(), c, g, o);
+    EXPECT_EQ(m.labels[in_slot], kRegionNone);
+    EXPECT_EQ(m.labels[under_floor], kRegionNone);
+    EXPECT_EQ(m.labels[on_heap], kRegionC);
+    EXPECT_EQ(m.coordination.C.particles, 2);
+    EXPECT_NEAR(m.heap_C.height, Hc + d - 1e-5, 1e-9);
+    EXPECT_EQ(m.heap_C.x_peak, alone.heap_C.x_peak);
+  }
+  // Bare positional regions (contacts not known to be complete): all C, and
+  // the glued grain in the slot tops the profile.
+  o.contacts_complete = false;
+  const CraterMeasurements bare = measure_crater(glued.view(), contacts, g, o);
+  EXPECT_EQ(bare.labels[in_slot], kRegionC);
+  EXPECT_NEAR(bare.heap_C.height, g.y_floor - g.y_collect, 1e-12);
 }
 
 }  // namespace

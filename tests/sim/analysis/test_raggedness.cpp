@@ -26,7 +26,6 @@ TEST(PowerSpectrum, SampledSineHasPowerHalfItsSquaredAmplitudeAtItsMode) {
   EXPECT_NEAR(ps.base_length, 0.128, 1e-15);
   for (int m = 0; m < ps.size(); ++m)
     EXPECT_NEAR(ps.power[m], m == m0 ? a * a / 2 : 0.0, 1e-12 * a * a) << "mode " << m;
-  EXPECT_DOUBLE_EQ(ps.wavenumber(m0), m0);
 }
 
 TEST(PowerSpectrum, ParsevalTheModesSumToTheMeanSquare) {
@@ -73,6 +72,13 @@ TEST(SlopeResidual, ExactTriangleLeavesAZeroMeanResidual) {
   // of Eq. 0.2 is steeper by the factor (1 + w / L): the residual is a ramp
   // of at most tan(phi) w in magnitude.
   for (double v : r) EXPECT_LE(std::abs(v), H / L * w);
+  // That ramp is the resolution floor of docs/metrics.md: N values in steps
+  // of R / N, R = tan(phi) w, whose rms about their mean is
+  // R sqrt((1 - 1 / N^2) / 12).
+  double square = 0.0;
+  for (double v : r) square += (v - mean / r.size()) * (v - mean / r.size());
+  const double N = static_cast<double>(r.size()), R = H / L * w;
+  EXPECT_NEAR(std::sqrt(square / N), R * std::sqrt((1.0 - 1.0 / (N * N)) / 12.0), 1e-9 * R);
 }
 
 struct RoughCase {
@@ -131,7 +137,6 @@ TEST_P(RoughSlopeTest, SineRoughnessPeaksAtItsWavenumber) {
   for (int k = 1; k < ps.size(); ++k)
     if (ps.power[k] > ps.power[peak]) peak = k;
   EXPECT_EQ(peak, m0);
-  EXPECT_DOUBLE_EQ(ps.wavenumber(peak), m0);
   const double expected = a * a / 2;
   const double R = tanphi * w;
   auto ramp_power = [&](int k) {

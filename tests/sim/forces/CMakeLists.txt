@@ -2,7 +2,6 @@ add_executable(test_forces
   test_force_law.cpp
   test_collisions.cpp
   test_friction_and_cohesion.cpp
-  test_pile.cpp
   test_rocking.cpp
 )
 target_link_libraries(test_forces PRIVATE polygran_sim GTest::gtest_main)

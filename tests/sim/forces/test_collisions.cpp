@@ -159,5 +159,40 @@ INSTANTIATE_TEST_SUITE_P(Cases, DashpotRestitution,
                            return "gamma_" + std::to_string(g) + "_tenths_at_" + std::to_string(v) + "_um_per_s";
                          });
 
+// A contact's age (the VTK 'age', now - start_time) counts from the
+// positions at which the pair first overlaps: zero at the step that finds it,
+// one dt a step later, whether a step or a re-evaluation found it.
+TEST(ContactAge, IsZeroWhereTheContactIsFoundAndGrowsByOneStepPerStep) {
+  WorldSettings s;
+  s.gravity = Vec2::Zero();
+  World w(s);
+  const double r = 0.5e-3, apothem = r * std::cos(M_PI / 15);
+  w.add_particle(ngon_at(15, r, Vec2(0, 0), M_PI / 15), 5000.0, Vec2(0.01, 0));
+  w.add_particle(ngon_at(15, r, Vec2(2.0 * apothem + 1e-7, 0), M_PI / 15 + M_PI), 5000.0, Vec2(-0.01, 0));
+  int steps = 0;
+  while (w.contacts().size() == 0 && steps < 1000) {
+    w.step();
+    ++steps;
+  }
+  ASSERT_EQ(w.contacts().size(), 1) << "no contact after " << steps << " steps";
+  EXPECT_GT(steps, 1);
+  EXPECT_EQ(w.time() - w.contacts().items[0].start_time, 0.0);
+  const double found = w.time();
+  w.step();
+  ASSERT_EQ(w.contacts().size(), 1);
+  EXPECT_EQ(w.contacts().items[0].start_time, found);
+  EXPECT_DOUBLE_EQ(w.time() - w.contacts().items[0].start_time, s.dt);
+
+  // Found by a re-evaluation (a stopper removed, cohesion switched off):
+  // placed overlapping at t = 0.5 s.
+  World placed(s);
+  placed.add_particle(ngon_at(15, r, Vec2(0, 0), M_PI / 15), 5000.0, Vec2::Zero());
+  placed.add_particle(ngon_at(15, r, Vec2(2.0 * apothem - 1e-7, 0), M_PI / 15 + M_PI), 5000.0, Vec2::Zero());
+  placed.set_clock(0.5, 250000);
+  placed.compute_forces();
+  ASSERT_EQ(placed.contacts().size(), 1);
+  EXPECT_EQ(placed.contacts().items[0].start_time, 0.5);
+}
+
 }  // namespace
 }  // namespace polygran

@@ -203,6 +203,44 @@ TEST(ForceLaw, TangentialSpringIsLoadedIncrementallyAndCappedByCoulomb) {
   EXPECT_NEAR(spring, -law.mu * first.normal_force, 1e-12);
 }
 
+// The Cundall-Strack step on its own: k_t = 1000 N/m and gamma_t sqrt(m_red
+// k_t) = 1 N s/m, so that the load is 1000 v_t dt and the viscous part -v_t.
+// Below the Coulomb limit the spring keeps the load, not the viscous part; at
+// the limit force and spring are the limit, with the sign of the sum; a
+// re-evaluation (dt = 0) loads nothing and only caps. Each case also runs
+// mirrored (spring, v_t -> -spring, -v_t), which must mirror the result.
+struct TangentialCase {
+  const char* name;
+  double spring, v_t, dt, limit;
+  double force, spring_after;
+  bool sliding;
+};
+
+void PrintTo(const TangentialCase& c, std::ostream* os) { *os << c.name; }
+
+class TangentialStep : public ::testing::TestWithParam<TangentialCase> {};
+
+TEST_P(TangentialStep, LoadsTheSpringByKtVtDtAndCapsItAtTheCoulombLimit) {
+  const TangentialCase& c = GetParam();
+  for (const double sign : {1.0, -1.0}) {
+    const TangentialForce f = tangential_force(sign * c.spring, 1000.0, 1.0, 1e-3, sign * c.v_t, c.dt, c.limit);
+    EXPECT_NEAR(f.force, sign * c.force, 1e-15) << "sign " << sign;
+    EXPECT_NEAR(f.spring, sign * c.spring_after, 1e-15) << "sign " << sign;
+    EXPECT_EQ(f.sliding, c.sliding) << "sign " << sign;
+    EXPECT_LE(std::abs(f.force), c.limit);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, TangentialStep,
+    ::testing::Values(TangentialCase{"stuck", 0.1, 0.01, 1e-3, 1.0, 0.08, 0.09, false},
+                      TangentialCase{"stuck_against_the_spring", 0.1, -0.01, 1e-3, 1.0, 0.12, 0.11, false},
+                      TangentialCase{"sliding", 0.5, -0.2, 1e-3, 0.6, 0.6, 0.6, true},
+                      TangentialCase{"sliding_back_through_zero", 0.1, 0.5, 1e-3, 0.3, -0.3, -0.3, true},
+                      TangentialCase{"re_evaluation_keeps_the_spring", 0.3, 0.0, 0.0, 0.6, 0.3, 0.3, false},
+                      TangentialCase{"re_evaluation_only_caps", 0.8, 0.0, 0.0, 0.6, 0.6, 0.6, true}),
+    [](const ::testing::TestParamInfo<TangentialCase>& i) { return std::string(i.param.name); });
+
 // The damping couple is the moment, about the force point, of the normal
 // damping spread along the contact line: c (v_rel(x) . n) per unit length at
 // each point x of S1 S2, c = gamma_n sqrt(Y m_red) / l_c, from the rigid-body

@@ -41,6 +41,7 @@ void expect_same_contacts(const ContactList& a, const ContactList& b, const char
     EXPECT_TRUE(same_bits(x.spring, y.spring)) << k;
     EXPECT_TRUE(same_bits(x.force_on_j, y.force_on_j)) << k;
     EXPECT_TRUE(same_bits(x.start_time, y.start_time)) << k;
+    EXPECT_TRUE(same_bits(x.couple_on_j, y.couple_on_j)) << k;
   }
   ASSERT_EQ(a.details.size(), b.details.size());
   for (std::size_t k = 0; k < a.details.size(); ++k) {
@@ -354,6 +355,21 @@ TEST(Checkpoint, AChecksumValidButInconsistentFileIsRefused) {
   c.wall_contacts.items[0].j = 7;
   put(file, serialize_checkpoint(c));
   expect_refused(file, {"inconsistent contents", "wall contacts 0"});
+  // More corners than the contact routine's buffers hold (geometry/overlap.h).
+  c = make_checkpoint(w);
+  const int extra = kMaxCorners + 1 - c.particles.corner_count[0];
+  c.particles.corner_count[0] = kMaxCorners + 1;
+  for (auto* corners : {&c.particles.body_corners, &c.particles.world_corners})
+    corners->insert(corners->begin() + c.particles.corner_begin[0] + 1, extra, Vec2(0.0, 0.0));
+  c.particles.polar_angle.insert(c.particles.polar_angle.begin() + c.particles.corner_begin[0] + 1, extra, 0.0);
+  for (std::size_t k = 1; k < c.particles.corner_begin.size(); ++k) c.particles.corner_begin[k] += extra;
+  put(file, serialize_checkpoint(c));
+  expect_refused(file, {"inconsistent contents", "particle 0 has corners [0, +129)", "expected 3 to 128"});
+  c = make_checkpoint(w);
+  c.walls[0].corners.resize(kMaxCorners + 1, c.walls[0].corners.back());
+  c.walls[0].polar_angle.resize(kMaxCorners + 1, 0.0);
+  put(file, serialize_checkpoint(c));
+  expect_refused(file, {"inconsistent contents", "wall 0 has 129 corners", "expected 3 to 128"});
 }
 
 // The contact details are the last part of each contact list: a flag, then

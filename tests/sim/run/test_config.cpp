@@ -180,7 +180,8 @@ TEST(Config, EveryShippedConfigurationParses) {
 TEST(Run, RejectedConfigurationWritesNothing) {
   const auto dir = std::filesystem::temp_directory_path() / "polygran_rejected_run";
   std::filesystem::remove_all(dir);
-  // Two polygons placed one inside the other: caught before any file is written.
+  // Two polygons placed one inside the other: a configuration error, caught
+  // before any file is written.
   const Config c = parse_config(
       "[run]\nscene = \"free\"\n[[free.particle]]\ncorners = 6\nradius = 1e-3\ncentre = [0.0, 0.0]\n"
       "[[free.particle]]\ncorners = 6\nradius = 0.2e-3\ncentre = [0.0, 0.0]\n",
@@ -188,9 +189,10 @@ TEST(Run, RejectedConfigurationWritesNothing) {
   try {
     Run::start(c, dir);
     ADD_FAILURE() << "the start should be refused";
-  } catch (const SimulationError& e) {
+  } catch (const ConfigError& e) {
     // The cause is the placement, not the time step (which is the paper's).
     const std::string m = e.what();
+    EXPECT_NE(m.find("inside.toml: the scene cannot start"), std::string::npos) << m;
     EXPECT_NE(m.find("one lies entirely inside the other"), std::string::npos) << m;
     EXPECT_NE(m.find("overlap as they were placed"), std::string::npos) << m;
     EXPECT_EQ(m.find("too large"), std::string::npos) << m;

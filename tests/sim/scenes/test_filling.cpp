@@ -75,6 +75,7 @@ TEST_P(Filling, StartsWithoutAnyContactInsideItsContainer) {
   const analysis::CraterGeometry& g = scene.geometry;
   for (int k = 0; k < p.size(); ++k) {
     EXPECT_GT(p.position[k].y() - p.radius[k], g.y_floor) << k;
+    EXPECT_LT(p.position[k].y() + p.radius[k], g.y_floor + 12.0 * scene.diameter) << k << ": above the filling height";
     if (!c.hopper) {
       EXPECT_GT(p.position[k].x() - p.radius[k], g.x_left) << k;
       EXPECT_LT(p.position[k].x() + p.radius[k], g.x_right) << k;
@@ -116,7 +117,8 @@ INSTANTIATE_TEST_SUITE_P(
                       // Outlets narrower than a particle: the filling starts
                       // where the inclined walls have opened.
                       FillingCase{"hopper_45deg_outlet_of_half_a_particle", true, 15, 0.0, 0.5, 45.0},
-                      FillingCase{"hopper_75deg_outlet_of_0.9d_polydisperse", true, 63, 0.25, 0.9, 75.0}),
+                      FillingCase{"hopper_75deg_outlet_of_0.9d_polydisperse", true, 63, 0.25, 0.9, 75.0},
+                      FillingCase{"hopper_84deg_outlet_of_half_a_particle", true, 15, 0.0, 0.5, 84.0}),
     [](const ::testing::TestParamInfo<FillingCase>& i) {
       std::string s = i.param.name;
       std::replace(s.begin(), s.end(), '.', '_');
@@ -143,7 +145,18 @@ TEST(Filling, AnOutletNarrowerThanAParticleBetweenVerticalWallsIsRefusedNamingTh
   const std::string m = refusal([&] { build_hopper(world, h, rng); });
   EXPECT_NE(m.find("hopper.outlet_width"), std::string::npos) << m;
   EXPECT_EQ(world.particles().size(), 0);
+  // Walls so steep that they open to a particle's width only above the
+  // filling height (0.55 d wider at 1 / cot 89 degrees = 57 d / 2 up).
+  World steep;
+  h.wall_angle = 89.0;
+  h.outlet_width = 0.5;
+  h.fill_height = 12.0;
+  const std::string s = refusal([&] { build_hopper(steep, h, rng); });
+  EXPECT_NE(s.find("hopper.outlet_width"), std::string::npos) << s;
+  EXPECT_NE(s.find("only above the filling height of 12 d"), std::string::npos) << s;
+  EXPECT_EQ(steep.particles().size(), 0);
   // One particle fits: filled.
+  h.wall_angle = 90.0;
   World wide;
   h.outlet_width = 1.2;
   EXPECT_EQ(refusal([&] { build_hopper(wide, h, rng); }), "");

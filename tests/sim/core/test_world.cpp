@@ -2,6 +2,7 @@
 // depend on the number of threads or on the broad phase's skin, and blow-ups
 // are reported.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -96,6 +97,36 @@ TEST(Determinism, StateHashIsTheSameForOneAndTwoThreadsAndAcrossRuns) {
   EXPECT_EQ(one, run(2));
   EXPECT_EQ(one, run(1));
   EXPECT_EQ(one, run(3));  // an uneven split of the particles
+}
+
+// OpenMP may give a step's parallel regions fewer threads than the World
+// asks for: here a step inside another parallel region (nesting off) gets a
+// team of one for its four shares. Every share is still done, the same way.
+TEST(Determinism, StateHashIsTheSameWhenOpenMPGivesFewerThreadsThanAskedFor) {
+  auto run = [](int threads, bool nested) {
+    World w = small_pile(4, threads, 1e5);
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);
+    int team = 0;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+    {
+      if (nested)
+        for (int k = 0; k < 3000; ++k) w.step();
+#pragma omp parallel num_threads(4)
+#pragma omp single
+      team = omp_get_num_threads();
+    }
+    omp_set_max_active_levels(levels);
+    if (!nested)
+      for (int k = 0; k < 3000; ++k) w.step();
+    EXPECT_EQ(team, 1) << "the nested region was expected to get one thread";
+    EXPECT_GT(w.contacts().size() + w.wall_contacts().size(), 0);
+    return state_hash(w);
+  };
+  const std::uint64_t free_team = run(4, false);
+  EXPECT_EQ(run(4, true), free_team);
+  EXPECT_EQ(run(1, false), free_team);
 }
 
 // The neighbour list's skin sets how often the list is built and nothing
