@@ -73,7 +73,8 @@ void print_headline_metrics(const analysis::MetricList& metrics) {
   for (const analysis::Metric& m : metrics) {
     static const char* headline[] = {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_C",
                                      "contact_length_mean", "contacts_per_particle_ABC",
-                                     "contact_persistence_all", "contact_persistence_C", "outflow_rate", "clog_detected"};
+                                     "contact_persistence_all", "contact_persistence_C", "contact_persistence_particles_C",
+                                     "outflow_rate", "clog_detected"};
     for (const char* h : headline) {
       if (m.name != h) continue;
       // Four significant digits here; metrics.json keeps every digit.
@@ -106,6 +107,7 @@ int finish(Run& run, Run::Stop stop) {
   }
 #ifdef POLYGRAN_WITH_VIS
   if (run.config().boolean("output.figures")) {
+    // (Without figures a Ctrl-C during the analysis leaves nothing undone.)
     if (interrupt_requested()) throw Interrupted("the figures were about to be drawn");
     const auto files = app::render_run_figures(dir, app::FigureRequest());
     std::cout << "  figures:     " << (dir / "figures").string() << " (" << files.size() << " images)\n";
@@ -229,7 +231,7 @@ int main(int argc, char** argv) {
           });
       std::cout << "table: " << r.table.string() << "\n";
 #ifdef POLYGRAN_WITH_VIS
-      if (!r.interrupted && load_config(sweep_config, sweep_sets).boolean("output.figures"))
+      if (!r.interrupted && r.figures)
         for (const fs::path& f : app::render_sweep_figures(sweep_out)) std::cout << "  " << f.string() << "\n";
 #endif
       if (r.interrupted) {

@@ -107,7 +107,7 @@ struct SweepColumns {
   std::string angle_C = "angle_of_repose_C";                        // deg
   std::string contact_length = "contact_length_mean";               // d (or m, per the unit)
   std::string contacts_per_particle = "contacts_per_particle_ABC";  // mean count
-  std::string persistence = "contact_persistence_C";                // fraction or %
+  std::string persistence = "contact_persistence_particles_C";      // fraction or % (Fig. 11, over particles)
 };
 
 // Paper figures from a sweep table. k_coh is plotted in 10^5 N/m unless

@@ -20,12 +20,17 @@ double mean_of_valid(double a, double b) {
   return kNaN;
 }
 
-// The grains labelled C that rest on the collecting floor at y_collect:
-// those whose lowest corner is within 0.1 d of it and that touch something
-// (the floor), and every C grain joined to them through contacts between C
-// grains.
-std::vector<unsigned char> resting_on_collecting_floor(const GrainsView& grains, Span<ContactSample> contacts,
-                                                       Span<int> labels, double y_collect, double d) {
+// How a grain labelled C is held, judged for its cluster: the C grains
+// joined to it through contacts between C grains.
+enum class Held : unsigned char {
+  not_c,
+  on_the_floor,  // the cluster holds a grain that touches a wall with its lowest corner within 0.1 d of y_collect
+  elsewhere,     // it touches a wall, but not so: glued in the outlet slot, under the box floor, ...
+  in_flight,     // it touches no wall: falling (or a lone rattler)
+};
+
+std::vector<Held> how_c_grains_are_held(const GrainsView& grains, Span<ContactSample> contacts, Span<int> labels,
+                                        double y_collect, double d) {
   const int n = grains.size();
   std::vector<std::vector<int>> touching(n);
   std::vector<unsigned char> on_wall(n, 0);
@@ -37,28 +42,35 @@ std::vector<unsigned char> resting_on_collecting_floor(const GrainsView& grains,
       touching[c.j].push_back(c.i);
     }
   }
-  std::vector<unsigned char> resting(n, 0);
-  std::vector<int> todo;
-  for (int p = 0; p < n; ++p) {
-    if (labels[p] != kRegionC || !on_wall[p]) continue;
+  auto on_floor = [&](int p) {
+    if (!on_wall[p]) return false;
     const Vec2* corner = grains.polygon(p);
     double lowest = corner[0].y();
     for (int k = 1; k < grains.polygon_size(p); ++k) lowest = std::min(lowest, corner[k].y());
-    if (lowest <= y_collect + 0.1 * d) {
-      resting[p] = 1;
-      todo.push_back(p);
+    return lowest <= y_collect + 0.1 * d;
+  };
+  std::vector<Held> held(n, Held::not_c);
+  std::vector<unsigned char> seen(n, 0);
+  std::vector<int> cluster;
+  for (int first = 0; first < n; ++first) {
+    if (labels[first] != kRegionC || seen[first]) continue;
+    cluster.assign(1, first);
+    seen[first] = 1;
+    bool floor = false, wall = false;
+    for (std::size_t k = 0; k < cluster.size(); ++k) {
+      const int p = cluster[k];
+      floor = floor || on_floor(p);
+      wall = wall || on_wall[p];
+      for (const int q : touching[p])
+        if (!seen[q]) {
+          seen[q] = 1;
+          cluster.push_back(q);
+        }
     }
+    const Held h = floor ? Held::on_the_floor : (wall ? Held::elsewhere : Held::in_flight);
+    for (const int p : cluster) held[p] = h;
   }
-  while (!todo.empty()) {
-    const int p = todo.back();
-    todo.pop_back();
-    for (const int q : touching[p])
-      if (!resting[q]) {
-        resting[q] = 1;
-        todo.push_back(q);
-      }
-  }
-  return resting;
+  return held;
 }
 
 }  // namespace
@@ -87,16 +99,18 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
   if (options.contacts_complete) {
     const std::vector<int> z = contacts_per_particle(grains.size(), contacts, true);
     for (int p = 0; p < grains.size(); ++p)
-      if (z[p] == 0) box[p] = in_c[p] = 0;
-    // Heap C rests on the collecting floor. A grain below the box floor that
-    // is held by contacts to anything else (glued in the outlet slot or under
+      if (z[p] == 0) box[p] = 0;
+    // Heap C rests on the collecting floor. A cluster of C grains that touches
+    // no wall is in flight (a clump falling through the outlet, as a single
+    // grain): it keeps its region but raises no bin. One held by a wall but
+    // not resting on the collecting floor (glued in the outlet slot or under
     // the box floor, paper Section 5) is in no region.
-    const std::vector<unsigned char> on_floor = resting_on_collecting_floor(grains, contacts, m.labels, g.y_collect, d);
-    for (int p = 0; p < grains.size(); ++p)
-      if (m.labels[p] == kRegionC && z[p] > 0 && !on_floor[p]) {
-        m.labels[p] = kRegionNone;
-        in_c[p] = 0;
-      }
+    const std::vector<Held> held = how_c_grains_are_held(grains, contacts, m.labels, g.y_collect, d);
+    for (int p = 0; p < grains.size(); ++p) {
+      if (held[p] == Held::on_the_floor || held[p] == Held::not_c) continue;
+      in_c[p] = 0;
+      if (held[p] == Held::elsewhere) m.labels[p] = kRegionNone;
+    }
   }
   const double w = options.bin_width_d * d;
   m.profile_A = height_profile(grains, box, g.x_left, g.x_outlet_left, w, g.y_floor);

@@ -41,8 +41,9 @@ struct CraterAnalysisOptions {
   // `contacts` are all of the state's contacts (a run's), so the outlines can
   // be the heaps': a grain that touches nothing (walls included) is in flight
   // and raises no bin; it keeps its region and counts in the contact numbers
-  // (z = 0, as a rattler). A grain below the box floor held by contacts to
-  // anything but heap C on the collecting floor (glued in the outlet slot or
+  // (z = 0, as a rattler). So does a cluster of C grains that touches no wall
+  // (a clump falling through the outlet). A cluster of C grains held by a
+  // wall but not resting on the collecting floor (glued in the outlet slot or
   // under the box floor) is in no region. Off: bare outlines and positional
   // regions.
   bool contacts_complete = false;

@@ -1,5 +1,6 @@
 #include "run/sweep.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -104,10 +105,14 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
     r.dir = out / sweep_run_name(spec.key, v);
     result.runs.push_back(r);
   }
-  // Its table is made of the runs' metrics.
-  if (!configs.front().boolean("output.analysis"))
-    throw ConfigError("output.analysis = false: a sweep's table (sweep.csv) is made of its runs' metrics; "
-                      "expected output.analysis = true (the default) for a sweep");
+  // Its table is made of the runs' metrics: every run is analysed, and a
+  // configuration that says otherwise would be silently overruled.
+  for (std::size_t k = 0; k < configs.size(); ++k)
+    if (!configs[k].boolean("output.analysis"))
+      throw ConfigError("output.analysis = false (run " + result.runs[k].dir.filename().string() +
+                        "): a sweep analyses every run, its table (sweep.csv) is made of their metrics; "
+                        "expected output.analysis = true (the default) for a sweep");
+  result.figures = std::any_of(configs.begin(), configs.end(), [](const Config& c) { return c.boolean("output.figures"); });
   // Runs of an earlier sweep continue only if they were made with these
   // settings. All are checked before anything is written, so that a refused
   // sweep leaves its folder as it was, table included.

@@ -37,6 +37,7 @@ struct SweepResult {
   std::vector<SweepRun> runs;
   std::filesystem::path table;  // out/sweep.csv
   bool interrupted = false;
+  bool figures = true;  // output.figures of some run: the sweep's plots are wanted
 };
 
 using SweepLog = std::function<void(const std::string&)>;

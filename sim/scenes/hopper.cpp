@@ -56,7 +56,7 @@ CraterScene build_hopper(World& world, const HopperConfig& c, SceneRng& rng) {
   // An outlet narrower than a particle: the filling starts higher up, at the
   // first row where the walls have opened wide enough for one.
   for (int skipped = 1; first_row_slots(c.particles, region) < 1; ++skipped) {
-    require(cot > 0.0, "outlet_width",
+    require(c.wall_angle < 90.0, "outlet_width",  // (cot of 90 degrees rounds to 6e-17, not 0)
             "vertical walls around an outlet of " + message_number(c.outlet_width) +
                 " d, narrower than a particle, hold no filling; expected a wider outlet or inclined walls");
     require(skipped < rows, "outlet_width",

@@ -257,6 +257,48 @@ TEST(Cli, ProgressLineShowsASmallMaxTimeWithTheDecimalsOfT) {
   EXPECT_GE(lines, 1) << "no progress line in a run of about a second\n" << r.output;
 }
 
+// Ctrl-C once the simulation has finished, while its figures are drawn: the
+// program stops before the next figure, exits 130 and says how to finish;
+// resume then analyses and draws the finished run.
+TEST(Cli, CtrlCWhileAFinishedRunIsDrawnExits130AndResumeFinishesIt) {
+  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  const fs::path cfg = write_config("tiny_ctrl_c", kTiny);
+  const fs::path out = scratch("ctrl_c"), log = scratch("ctrl_c.log");
+  pid_t pid;
+  const std::string out_arg = out.string(), cfg_arg = cfg.string(), log_arg = log.string();
+  const char* argv[] = {POLYGRAN_EXE, "run", cfg_arg.c_str(), "--out", out_arg.c_str(), "--set", "output.figures=true",
+                        nullptr};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_arg.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  ASSERT_EQ(posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, const_cast<char**>(argv), environ), 0);
+  // stdout is unbuffered: the line is in the log as soon as it is printed.
+  bool finished = false;
+  for (int k = 0; k < 60000 && !finished; ++k) {
+    finished = read(log).find("finished at t = ") != std::string::npos;
+    if (!finished) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(finished) << read(log);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string printed = read(log);
+  ASSERT_TRUE(WIFEXITED(status)) << printed;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << printed;
+  EXPECT_NE(printed.find("interrupted after the simulation finished"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("polygran resume " + out.string()), std::string::npos) << printed;
+  const int drawn = fs::exists(out / "figures")
+                        ? static_cast<int>(std::distance(fs::directory_iterator(out / "figures"), fs::directory_iterator()))
+                        : 0;
+  EXPECT_LT(drawn, 7) << "every figure was drawn after the Ctrl-C";
+  const Result resumed = polygran("resume " + quote(out.string()));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_TRUE(fs::exists(out / "metrics.json"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "crater.png"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "speed.png"));
+}
+
 TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   const fs::path cfg = write_config("tiny_resume", kTiny);
   const fs::path straight = scratch("straight"), broken = scratch("broken");
@@ -352,12 +394,16 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
     EXPECT_EQ(r.exit_code, 2) << command << r.output;
     EXPECT_NE(r.output.find("a sweep folder"), std::string::npos) << r.output;
   }
-  // A sweep without analysis would have no table: refused.
-  const Result unanalysed = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " +
-                                     quote(scratch("sweep_unanalysed").string()) + " --set output.analysis=false");
-  EXPECT_EQ(unanalysed.exit_code, 2) << unanalysed.output;
-  EXPECT_NE(unanalysed.output.find("output.analysis = false"), std::string::npos) << unanalysed.output;
-  EXPECT_FALSE(fs::exists(scratch("sweep_unanalysed") / "law.k_coh=0")) << "a refused sweep started a run";
+  // A sweep analyses every run (its table is their metrics): a run set not to
+  // be analysed is refused, whichever it is, before any run starts.
+  const fs::path unanalysed_out = scratch("sweep_unanalysed");
+  for (const std::string args : {" --vary law.k_coh=0,2e3 --set output.analysis=false",
+                                 " --vary output.analysis=true,false"}) {
+    const Result unanalysed = polygran("sweep " + quote(cfg.string()) + args + " --out " + quote(unanalysed_out.string()));
+    EXPECT_EQ(unanalysed.exit_code, 2) << args << "\n" << unanalysed.output;
+    EXPECT_NE(unanalysed.output.find("output.analysis = false"), std::string::npos) << unanalysed.output;
+    EXPECT_FALSE(fs::exists(unanalysed_out)) << args << ": a refused sweep wrote its folder";
+  }
   if (polygran("render --help").exit_code == 0) {  // built with the vis layer
     const Result render = polygran("render " + quote(out.string()) + " --what crater");
     EXPECT_EQ(render.exit_code, 2) << "a sweep folder's plots take no --what\n" << render.output;

@@ -17,7 +17,7 @@ const char* kSweep =
     "# a sweep: one row per run\n"
     "k_coh_configured[N/m],angle_of_repose_A[deg],angle_of_repose_B[deg],angle_of_repose_C[deg],"
     "contact_length_mean[d],contacts_per_particle_ABC,"
-    "contact_persistence_C,series\n"
+    "contact_persistence_particles_C,series\n"
     "0,21,22,15,0.010,3.9,0.20,poly15\n"
     "5e4,23,24,17,0.020,4.0,0.30,poly15\n"
     "1e5,26,27,19,0.031,4.2,0.41,poly15\n"
@@ -195,7 +195,7 @@ TEST(DegenerateAxis, DataWithSpreadAndLogAxesAreAsBefore) {
 
 // Fig. 11 of a sweep in which no neighbour stayed in contact: 0..100 %.
 TEST(Plots, PersistenceAllZeroRendersItsMarkers) {
-  const Table t = parse_csv("k_coh_configured[N/m],contact_persistence_C\n0,0\n1e5,0\n2e5,0\n");
+  const Table t = parse_csv("k_coh_configured[N/m],contact_persistence_particles_C\n0,0\n1e5,0\n2e5,0\n");
   const Figure f = plot_persistence(t, {}, small());
   save_png(f, test::scratch_dir("persistence_all_zero") / "fig11.png");
   EXPECT_GT(count_near(f, palette::series(0)), 30);

@@ -376,7 +376,9 @@ TEST(MeasureCrater, AGrainInFlightRaisesNoOutlineBin) {
 // Heap C rests on the collecting floor (paper Section 5: cohesion glues
 // grains to the bottom of the outlet). A grain glued in the outlet slot or
 // under the box floor, held there by its contact with the wall, is in no
-// region and raises no bin of C; a grain resting on the heap is part of it.
+// region and raises no bin of C; a grain resting on the heap is part of it;
+// a clump falling through the outlet (touching no wall) stays C but, in
+// flight, raises no bin.
 TEST(MeasureCrater, GrainsGluedInTheOutletOrUnderTheFloorAreNotPartOfHeapC) {
   const CraterGeometry g = test_crater();
   const double d = 0.004, w = 0.5 * d;
@@ -394,8 +396,11 @@ TEST(MeasureCrater, GrainsGluedInTheOutletOrUnderTheFloorAreNotPartOfHeapC) {
   const int in_slot = glued.add(test::square(Vec2(g.x_outlet_left + 0.5 * d, g.y_floor - 0.5 * d), d));
   const int under_floor = glued.add(test::square(Vec2(0.085, g.y_floor - 2.5 * d), d));
   const int on_heap = glued.add(test::square(Vec2(x_peak, g.y_collect + Hc + 0.5 * d - 1e-5), d));
-  const std::vector<ContactSample> contacts = {
-      {0, -1, 0, 0}, {in_slot, -2, 0, 0}, {under_floor, -3, 0, 0}, {0, on_heap, 0, 0}};
+  // A clump of two grains falling through the outlet, touching each other only.
+  const int falling = glued.add(test::square(Vec2(0.1, g.y_floor - 3.0 * d), d));
+  const int falling_too = glued.add(test::square(Vec2(0.1, g.y_floor - 4.0 * d + 1e-5), d));
+  const std::vector<ContactSample> contacts = {{0, -1, 0, 0},       {in_slot, -2, 0, 0}, {under_floor, -3, 0, 0},
+                                               {0, on_heap, 0, 0}, {falling, falling_too, 0, 0}};
   for (const bool reversed : {false, true}) {  // the order of a pair's indices does not matter
     std::vector<ContactSample> c = contacts;
     if (reversed) std::swap(c.back().i, c.back().j);
@@ -403,7 +408,9 @@ TEST(MeasureCrater, GrainsGluedInTheOutletOrUnderTheFloorAreNotPartOfHeapC) {
     EXPECT_EQ(m.labels[in_slot], kRegionNone);
     EXPECT_EQ(m.labels[under_floor], kRegionNone);
     EXPECT_EQ(m.labels[on_heap], kRegionC);
-    EXPECT_EQ(m.coordination.C.particles, 2);
+    EXPECT_EQ(m.labels[falling], kRegionC);  // in flight: C, but no bin
+    EXPECT_EQ(m.labels[falling_too], kRegionC);
+    EXPECT_EQ(m.coordination.C.particles, 4);
     EXPECT_NEAR(m.heap_C.height, Hc + d - 1e-5, 1e-9);
     EXPECT_EQ(m.heap_C.x_peak, alone.heap_C.x_peak);
   }

@@ -143,7 +143,7 @@ TEST(Filling, AnOutletNarrowerThanAParticleBetweenVerticalWallsIsRefusedNamingTh
   h.wall_angle = 90.0;
   h.outlet_width = 0.9;
   const std::string m = refusal([&] { build_hopper(world, h, rng); });
-  EXPECT_NE(m.find("hopper.outlet_width"), std::string::npos) << m;
+  EXPECT_NE(m.find("hopper.outlet_width: vertical walls around an outlet of 0.9 d"), std::string::npos) << m;
   EXPECT_EQ(world.particles().size(), 0);
   // Walls so steep that they open to a particle's width only above the
   // filling height (0.55 d wider at 1 / cot 89 degrees = 57 d / 2 up).
