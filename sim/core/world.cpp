@@ -191,6 +191,7 @@ void World::find_near_walls(int begin, int end) {
 void World::evaluate_pairs(int begin, int end, double elapsed, ThreadScratch& scratch) {
   const Particles& p = particles_;
   const ContactLaw& law = settings_.law;
+  const double now = time_ + elapsed;  // the time of these positions: a new contact's start
   auto motion = [&](int k) {
     BodyMotion b;
     b.centre = p.position[k];
@@ -208,7 +209,7 @@ void World::evaluate_pairs(int begin, int end, double elapsed, ThreadScratch& sc
     c.force_on_j = f.force_on_j;
     c.couple_on_j = f.couple_on_j;
     c.spring = f.spring;
-    c.start_time = old ? old->start_time : time_ + elapsed;  // the time of these positions
+    c.start_time = old ? old->start_time : now;
     if (!record_details_) return;
     ContactDetail& d = scratch.details[part].emplace_back();
     d.overlap_area = g.overlap_area;
