@@ -120,7 +120,7 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
   m.profile_C = height_profile(grains, in_c, g.collect_left(), g.collect_right(), w, g.y_collect);
 
   SlopeOptions so;
-  so.floor_threshold = options.floor_threshold_d * d;
+  so.floor_threshold = m.floor_threshold = options.floor_threshold_d * d;
   so.fit_margin = options.fit_margin;
   m.slope_A = measure_slope(m.profile_A, WallSide::left, so);
   m.slope_B = measure_slope(m.profile_B, WallSide::right, so);
@@ -163,6 +163,7 @@ MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* 
   add("bin_width_A", m.profile_A.bin_width / d, "d");
   add("bin_width_B", m.profile_B.bin_width / d, "d");
   add("bin_width_C", m.profile_C.bin_width / d, "d");
+  add("floor_threshold", m.floor_threshold / d, "d");
 
   // Angle of repose, Eq. 0.2 (Figs. 6, 7) and the least-squares comparison.
   add("angle_of_repose_A", deg(m.slope_A.angle), "deg");

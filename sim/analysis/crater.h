@@ -56,6 +56,7 @@ struct CraterAnalysisOptions {
 struct CraterMeasurements {
   CraterGeometry geometry;
   double diameter = 0.0;        // d (m)
+  double floor_threshold = 0.0; // m: the height up to which a bin is bare floor
   std::vector<int> labels;      // region of each particle (Region)
   HeightProfile profile_A, profile_outlet, profile_B, profile_C;
   SlopeMeasurement slope_A, slope_B;

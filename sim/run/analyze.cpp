@@ -62,10 +62,13 @@ analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::Outf
 }  // namespace
 
 // A run's state lists every contact: its outlines are those of the heaps,
-// without the grains in flight (docs/metrics.md, Regions).
-analysis::CraterAnalysisOptions run_crater_options() {
+// without the grains in flight (docs/metrics.md, Regions); the bins as its
+// [analysis] keys ask.
+analysis::CraterAnalysisOptions run_crater_options(const Config& config) {
   analysis::CraterAnalysisOptions o;
   o.contacts_complete = true;
+  o.bin_width_d = config.real("analysis.bin_width");
+  o.floor_threshold_d = config.real("analysis.floor_threshold");
   return o;
 }
 
@@ -74,7 +77,7 @@ analysis::CraterMeasurements measure_run_crater(const Run& run) {
   return analysis::measure_crater(
       analysis::grains_view(w.particles()),
       analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
-      run.crater()->geometry, run_crater_options());
+      run.crater()->geometry, run_crater_options(run.config()));
 }
 
 analysis::MetricList analyze_frame(const Run& run, int frame) {
@@ -83,7 +86,7 @@ analysis::MetricList analyze_frame(const Run& run, int frame) {
                              run.config().text("run.scene"));
   const FrameSnapshot s = read_frame(run.run_dir(), frame);
   const analysis::CraterMeasurements m =
-      analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry, run_crater_options());
+      analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry, run_crater_options(run.config()));
   analysis::MetricList metrics = analysis::crater_metrics(m);
   metrics.push_back(analysis::metric("frame", frame, "count"));
   metrics.push_back(analysis::metric("time", s.time, "s"));

@@ -63,6 +63,15 @@ std::vector<KeySpec> make_registry() {
       boolean("output.figures", true,
               "Render the figures of the final state (figures/*.png); for a sweep, the plots of its table."),
 
+      // How a run is measured, not how it runs: may differ on resume, and
+      // `polygran analyze` measures with config.toml's values.
+      real("analysis.bin_width", 0.5, 0.0, 5.0, "d",
+           "Largest width of the bins of the heap outlines (paper Fig. 1: narrower than a particle); "
+           "each range is cut into equal bins no wider.", true),
+      real("analysis.floor_threshold", 0.0, 0.0, 5.0, "d",
+           "Height up to which a bin of an outline is bare floor (the foot of a slope or heap); 1 "
+           "leaves a layer of single grains at the feet out of the base (docs/metrics.md, The heap)."),
+
       real("law.youngs_modulus", 1e7, 0.0, kInf, "N/m",
            "Young's modulus Y of the 2D elastic force Y A / l_c (paper: 1e7).", true),
       real("law.normal_damping", 1.0, 0.0, 1e3, "",

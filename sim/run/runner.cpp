@@ -9,6 +9,7 @@
 #include "io/checkpoint.h"
 #include "io/interrupt.h"
 #include "analysis/crater.h"
+#include "run/analyze.h"
 #include "geometry/polygon.h"
 #include "scenes/filling.h"
 
@@ -164,7 +165,8 @@ namespace {
 // scene, the protocol), and a config.toml that says otherwise would describe a
 // run that was not made.
 bool may_change_on_resume(const std::string& key) {
-  return key == "run.max_time" || key == "run.threads" || key.rfind("output.", 0) == 0;
+  return key == "run.max_time" || key == "run.threads" || key.rfind("output.", 0) == 0 ||
+         key.rfind("analysis.", 0) == 0;
 }
 
 // The [[free.*]] bodies of a configuration as its config.toml lists them.
@@ -329,12 +331,11 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
     FrameExtras extras;
     std::vector<std::int32_t> regions;
     if (crater_ && config_.text("run.scene") == "crater") {
-      analysis::CraterAnalysisOptions o;
-      o.contacts_complete = true;  // the World's contacts are all of them: regions as metrics.json has them
+      // The regions as metrics.json has them.
       const analysis::CraterMeasurements m = analysis::measure_crater(
           analysis::grains_view(w.particles()),
           analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
-          crater_->geometry, o);
+          crater_->geometry, run_crater_options(config_));
       regions.assign(m.labels.begin(), m.labels.end());
       extras.particle_arrays.push_back(ExtraArray::of("region", regions));
     }

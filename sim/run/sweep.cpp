@@ -143,8 +143,10 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
         if (earlier) write_file_atomically(r.dir / "config.toml", to_toml(configs[k]));
         Run run = earlier ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
         if (run.experiment().done() && fs::exists(r.dir / "metrics.json")) {
+          // Measured again: its [analysis] keys may be new.
+          analyze_run(run);
           r.finished = true;
-          r.status = "kept (already finished)";
+          r.status = "kept (already finished), measured again";
         } else {
           if (run.advance(progress_of(r.dir)) == Run::Stop::finished) {
             analyze_run(run);

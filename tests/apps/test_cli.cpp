@@ -356,6 +356,35 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   EXPECT_EQ(read(broken / "metrics.json"), read(straight / "metrics.json"));
 }
 
+// The [analysis] keys say how a run is measured, not how it runs: edited in
+// a finished run's config.toml, `analyze` measures with them.
+TEST(Cli, AnalyzeMeasuresWithTheAnalysisKeysOfTheRunFolder) {
+  const fs::path cfg = write_config("tiny_reanalysed", kTiny);
+  const fs::path out = scratch("reanalysed");
+  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(out.string())).exit_code, 0);
+  auto metric = [&](const std::string& key) {
+    const std::string m = read(out / "metrics.json");
+    const std::regex value("\"" + key + "\": \\{[^}]*\"value\": ([-0-9.e+]+)");
+    std::smatch found;
+    return std::regex_search(m, found, value) ? std::stod(found[1].str()) : -1.0;
+  };
+  EXPECT_EQ(metric("floor_threshold"), 0.0);
+  EXPECT_LE(metric("bin_width_A"), 0.5);
+  std::string config = read(out / "config.toml");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"floor_threshold = 0.0", "floor_threshold = 1.0"},
+                                 {"bin_width = 0.5", "bin_width = 0.25"}}) {
+    const auto at = config.find(from);
+    ASSERT_NE(at, std::string::npos) << config;
+    config.replace(at, from.size(), to);
+  }
+  std::ofstream(out / "config.toml") << config;
+  const Result again = polygran("analyze " + quote(out.string()));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(metric("floor_threshold"), 1.0);
+  EXPECT_LE(metric("bin_width_A"), 0.25);
+  EXPECT_GT(metric("bin_width_A"), 0.2);
+}
+
 TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   const fs::path cfg = write_config("tiny_sweep", kTiny);
   const fs::path out = scratch("sweep");
