@@ -2,6 +2,7 @@
 // balance laws of an isolated pair.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "../../support/test_scenes.h"
@@ -125,16 +126,35 @@ struct FaceContact {
   }
 };
 
+// The law evaluated for the pair (i, j) and, with the normal turned, for
+// (j, i); both results expressed as the forces on j. The normal terms must
+// not depend on the order. Tolerances: a few roundings of forces of ~10 N.
+std::array<ContactForces, 2> both_orders(const Overlap& g, const BodyMotion& i, const BodyMotion& j,
+                                         const ContactLaw& law) {
+  const ContactForces ij = contact_forces(g, i, j, 0.0, 2e-6, law);
+  Overlap turned = g;
+  turned.normal = -g.normal;
+  std::swap(turned.s1, turned.s2);
+  ContactForces ji = contact_forces(turned, j, i, 0.0, 2e-6, law);
+  ji.force_on_j = -ji.force_on_j;
+  ji.couple_on_j = -ji.couple_on_j;
+  return {ij, ji};
+}
+
+constexpr double kRounding = 1e-14;  // relative
+
 TEST(ForceLaw, ElasticForceIsYoungsModulusTimesAreaOverCharacteristicLength) {
   FaceContact c;
   ContactLaw law = testing::elastic_only();
-  const auto f = contact_forces(c.geometry(), c.body(0.5 * c.side, Vec2::Zero()),
-                                c.body(1.5 * c.side - c.depth, Vec2::Zero()), 0.0, 2e-6, law);
   const double r = 0.5 * c.side - 0.5 * c.depth;  // centre to force point, both sides
   const double l_c = 4.0 * r * r / (2.0 * r);
-  EXPECT_NEAR(f.normal_force, law.youngs_modulus * c.side * c.depth / l_c, 1e-12);
-  EXPECT_NEAR(f.force_on_j.x(), f.normal_force, 1e-15);
-  EXPECT_EQ(f.force_on_j.y(), 0.0);
+  const double expected = law.youngs_modulus * c.side * c.depth / l_c;
+  for (const ContactForces& f : both_orders(c.geometry(), c.body(0.5 * c.side, Vec2::Zero()),
+                                            c.body(1.5 * c.side - c.depth, Vec2::Zero()), law)) {
+    EXPECT_NEAR(f.normal_force, expected, kRounding * expected);
+    EXPECT_NEAR(f.force_on_j.x(), expected, kRounding * expected);
+    EXPECT_EQ(f.force_on_j.y(), 0.0);
+  }
 }
 
 TEST(ForceLaw, CohesionIsKcohTimesContactLengthAndAttracts) {
@@ -142,11 +162,15 @@ TEST(ForceLaw, CohesionIsKcohTimesContactLengthAndAttracts) {
   ContactLaw law = testing::elastic_only();
   const auto i = c.body(0.5 * c.side, Vec2::Zero());
   const auto j = c.body(1.5 * c.side - c.depth, Vec2::Zero());
-  const auto dry = contact_forces(c.geometry(), i, j, 0.0, 2e-6, law);
+  const auto dry = both_orders(c.geometry(), i, j, law);
   law.k_coh = 2e5;
-  const auto wet = contact_forces(c.geometry(), i, j, 0.0, 2e-6, law);
-  EXPECT_DOUBLE_EQ(wet.cohesive_force, 2e5 * c.side);
-  EXPECT_NEAR(dry.force_on_j.x() - wet.force_on_j.x(), 2e5 * c.side, 1e-12);
+  const auto wet = both_orders(c.geometry(), i, j, law);
+  const double expected = 2e5 * c.side;  // 200 N
+  for (int order = 0; order < 2; ++order) {
+    EXPECT_DOUBLE_EQ(wet[order].cohesive_force, expected) << "order " << order;
+    EXPECT_NEAR(dry[order].force_on_j.x() - wet[order].force_on_j.x(), expected, kRounding * expected)
+        << "order " << order;
+  }
 }
 
 TEST(ForceLaw, DampingNeverPullsHarderThanCohesion) {
@@ -155,11 +179,11 @@ TEST(ForceLaw, DampingNeverPullsHarderThanCohesion) {
   law.normal_damping = 50.0;  // strong enough to exceed the elastic force
   law.k_coh = 1e5;
   // j moves away fast: the damping term is attractive.
-  const auto f = contact_forces(c.geometry(), c.body(0.5 * c.side, Vec2::Zero()),
-                                c.body(1.5 * c.side - c.depth, Vec2(1.0, 0.0)), 0.0, 2e-6, law);
-  EXPECT_GE(f.normal_force, 0.0);
-  EXPECT_GE(f.force_on_j.x(), -f.cohesive_force - 1e-15);
-  EXPECT_NEAR(f.force_on_j.x(), -f.cohesive_force, 1e-15);  // the bound is reached
+  for (const ContactForces& f : both_orders(c.geometry(), c.body(0.5 * c.side, Vec2::Zero()),
+                                            c.body(1.5 * c.side - c.depth, Vec2(1.0, 0.0)), law)) {
+    EXPECT_EQ(f.normal_force, 0.0);  // clipped: the damping may cancel the repulsion, never pull
+    EXPECT_NEAR(f.force_on_j.x(), -f.cohesive_force, kRounding * f.cohesive_force);  // the bound is reached
+  }
 }
 
 TEST(ForceLaw, DampingOpposesTheRateOfChangeOfTheOverlap) {
@@ -167,13 +191,16 @@ TEST(ForceLaw, DampingOpposesTheRateOfChangeOfTheOverlap) {
   ContactLaw law = testing::elastic_only();
   law.normal_damping = 1.0;
   const auto i = c.body(0.5 * c.side, Vec2::Zero());
-  const auto at_rest = contact_forces(c.geometry(), i, c.body(1.5 * c.side - c.depth, Vec2::Zero()), 0.0, 2e-6, law);
-  const auto closing = contact_forces(c.geometry(), i, c.body(1.5 * c.side - c.depth, Vec2(-1e-3, 0.0)), 0.0, 2e-6, law);
+  const auto at_rest = both_orders(c.geometry(), i, c.body(1.5 * c.side - c.depth, Vec2::Zero()), law);
+  const auto closing = both_orders(c.geometry(), i, c.body(1.5 * c.side - c.depth, Vec2(-1e-3, 0.0)), law);
   // dA/dt = l * approach speed; F = gamma sqrt(Y m_red) dA/dt / l_c.
   const double m_red = 0.5 * 5000.0 * c.side * c.side;
   const double r = 0.5 * c.side - 0.5 * c.depth;
   const double expected = std::sqrt(law.youngs_modulus * m_red) * c.side * 1e-3 / (2.0 * r);
-  EXPECT_NEAR(closing.normal_force - at_rest.normal_force, expected, 1e-12 * expected);
+  for (int order = 0; order < 2; ++order)
+    // (A difference of two forces some 60 times larger than itself.)
+    EXPECT_NEAR(closing[order].normal_force - at_rest[order].normal_force, expected, 100 * kRounding * expected)
+        << "order " << order;
 }
 
 TEST(ForceLaw, TangentialSpringIsLoadedIncrementallyAndCappedByCoulomb) {
