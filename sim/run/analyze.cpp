@@ -59,8 +59,6 @@ analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::Outf
   return analysis::measure_outflow(after, clog);
 }
 
-}  // namespace
-
 // A run's state lists every contact: its outlines are those of the heaps,
 // without the grains in flight (docs/metrics.md, Regions); the bins as its
 // [analysis] keys ask.
@@ -71,6 +69,8 @@ analysis::CraterAnalysisOptions run_crater_options(const Config& config) {
   o.floor_threshold_d = config.real("analysis.floor_threshold");
   return o;
 }
+
+}  // namespace
 
 analysis::CraterMeasurements measure_run_crater(const Run& run) {
   const World& w = run.world();

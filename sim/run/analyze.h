@@ -19,10 +19,9 @@ analysis::MetricList analyze_run(const Run& run);
 // tables into run_dir/analysis_frame_NNNNNN/. Returns the metrics.
 analysis::MetricList analyze_frame(const Run& run, int frame);
 
-// How a run is measured: every contact known, the bins of its [analysis] keys.
-analysis::CraterAnalysisOptions run_crater_options(const Config& config);
-
-// The crater measurements of a run's current state (also used by vis/).
+// The crater measurements of a run's current state, as analyze_run makes
+// them: every contact known, the bins of its [analysis] keys (also used for
+// the final frame's regions and by the figures).
 analysis::CraterMeasurements measure_run_crater(const Run& run);
 
 }  // namespace polygran

@@ -331,11 +331,7 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
     FrameExtras extras;
     std::vector<std::int32_t> regions;
     if (crater_ && config_.text("run.scene") == "crater") {
-      // The regions as metrics.json has them.
-      const analysis::CraterMeasurements m = analysis::measure_crater(
-          analysis::grains_view(w.particles()),
-          analysis::contact_samples(w.particles(), w.walls(), w.contacts(), w.wall_contacts()),
-          crater_->geometry, run_crater_options(config_));
+      const analysis::CraterMeasurements m = measure_run_crater(*this);  // the regions of metrics.json
       regions.assign(m.labels.begin(), m.labels.end());
       extras.particle_arrays.push_back(ExtraArray::of("region", regions));
     }
