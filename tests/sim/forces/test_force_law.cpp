@@ -126,16 +126,22 @@ struct FaceContact {
   }
 };
 
+// The geometry of the pair (i, j) as the pair (j, i) sees it: the normal
+// turned, the contact line run the other way.
+Overlap turned(const Overlap& g) {
+  Overlap h = g;
+  h.normal = -g.normal;
+  std::swap(h.s1, h.s2);
+  return h;
+}
+
 // The law evaluated for the pair (i, j) and, with the normal turned, for
 // (j, i); both results expressed as the forces on j. The normal terms must
 // not depend on the order. Tolerances: a few roundings of forces of ~10 N.
 std::array<ContactForces, 2> both_orders(const Overlap& g, const BodyMotion& i, const BodyMotion& j,
                                          const ContactLaw& law) {
   const ContactForces ij = contact_forces(g, i, j, 0.0, 2e-6, law);
-  Overlap turned = g;
-  turned.normal = -g.normal;
-  std::swap(turned.s1, turned.s2);
-  ContactForces ji = contact_forces(turned, j, i, 0.0, 2e-6, law);
+  ContactForces ji = contact_forces(turned(g), j, i, 0.0, 2e-6, law);
   ji.force_on_j = -ji.force_on_j;
   ji.couple_on_j = -ji.couple_on_j;
   return {ij, ji};
@@ -203,6 +209,9 @@ TEST(ForceLaw, DampingOpposesTheRateOfChangeOfTheOverlap) {
         << "order " << order;
 }
 
+// Both orders of the pair: seen from j, the tangent perp(-n) is turned and
+// so is the relative velocity of i, so the spring (the load along the
+// tangent, as the force on the second body) is the same number.
 TEST(ForceLaw, TangentialSpringIsLoadedIncrementallyAndCappedByCoulomb) {
   FaceContact c;
   ContactLaw law = testing::elastic_only();
@@ -212,22 +221,27 @@ TEST(ForceLaw, TangentialSpringIsLoadedIncrementallyAndCappedByCoulomb) {
   const Vec2 slip(0.0, 1e-4);  // j moves along +tangent (perp of +x is +y)
   const auto j = c.body(1.5 * c.side - c.depth, slip);
   const double dt = 2e-6;
-  double spring = 0.0;
   const double r = 0.5 * c.side - 0.5 * c.depth;
   const double k_t = 0.5 * law.youngs_modulus * c.side / (2.0 * r);
-  const auto first = contact_forces(c.geometry(), i, j, spring, dt, law);
-  EXPECT_NEAR(first.spring, -k_t * 1e-4 * dt, 1e-18);
-  EXPECT_FALSE(first.sliding);
-  // Keep loading until the Coulomb limit is reached; it is never exceeded.
-  bool slid = false;
-  for (int step = 0; step < 200000 && !slid; ++step) {
-    const auto f = contact_forces(c.geometry(), i, j, spring, dt, law);
-    EXPECT_LE(std::abs(f.tangential_force), law.mu * f.normal_force * (1 + 1e-15));
-    spring = f.spring;
-    slid = f.sliding;
+  for (int order = 0; order < 2; ++order) {
+    const Overlap g = order == 0 ? c.geometry() : turned(c.geometry());
+    const BodyMotion& first_body = order == 0 ? i : j;
+    const BodyMotion& second_body = order == 0 ? j : i;
+    double spring = 0.0;
+    const auto first = contact_forces(g, first_body, second_body, spring, dt, law);
+    EXPECT_NEAR(first.spring, -k_t * 1e-4 * dt, 1e-18) << "order " << order;
+    EXPECT_FALSE(first.sliding) << "order " << order;
+    // Keep loading until the Coulomb limit is reached; it is never exceeded.
+    bool slid = false;
+    for (int step = 0; step < 200000 && !slid; ++step) {
+      const auto f = contact_forces(g, first_body, second_body, spring, dt, law);
+      EXPECT_LE(std::abs(f.tangential_force), law.mu * f.normal_force * (1 + 1e-15));
+      spring = f.spring;
+      slid = f.sliding;
+    }
+    ASSERT_TRUE(slid) << "order " << order;
+    EXPECT_NEAR(spring, -law.mu * first.normal_force, 1e-12) << "order " << order;
   }
-  ASSERT_TRUE(slid);
-  EXPECT_NEAR(spring, -law.mu * first.normal_force, 1e-12);
 }
 
 // The Cundall-Strack step on its own: k_t = 1000 N/m and gamma_t sqrt(m_red
@@ -325,11 +339,8 @@ TEST_P(DampingCouple, IsTheMomentOfTheDampingSpreadAlongTheContactLine) {
   EXPECT_LE(f.couple_on_j * (j.angular_velocity - i.angular_velocity), 0.0);
 
   // (j, i): the normal and the line reversed; j's couple is now i's.
-  Overlap h = g;
-  h.normal = -g.normal;
-  std::swap(h.s1, h.s2);
   if (!k.j_fixed) {
-    const ContactForces swapped = contact_forces(h, j, i, 0.0, 2e-6, law);
+    const ContactForces swapped = contact_forces(turned(g), j, i, 0.0, 2e-6, law);
     EXPECT_NEAR(swapped.couple_on_j, -f.couple_on_j, 1e-12 * scale);
   }
   // Without it the law is the resultant only.
@@ -346,7 +357,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<SpinCase>& i) { return std::string(i.param.name); });
 
 // A pressure that never pulls exerts at most N l / 2 about the middle of the
-// line: a fast spin reaches that bound and not more, on both sides.
+// line: a fast spin reaches that bound and not more, on both sides and in
+// both orders of the pair (as the couple on j).
 TEST(ForceLaw, DampingCoupleIsBoundedByTheRepulsionTimesHalfTheContactLength) {
   FaceContact c;
   ContactLaw law = testing::elastic_only();
@@ -356,10 +368,13 @@ TEST(ForceLaw, DampingCoupleIsBoundedByTheRepulsionTimesHalfTheContactLength) {
   for (const double w : {-5e4, 5e4}) {
     BodyMotion j = c.body(1.5 * c.side - c.depth, Vec2::Zero());
     j.angular_velocity = w;
-    const ContactForces f = contact_forces(c.geometry(), i, j, 0.0, 2e-6, law);
-    ASSERT_GT(f.normal_force, 0.0);
-    EXPECT_DOUBLE_EQ(std::abs(f.couple_on_j), 0.5 * f.normal_force * c.side) << w;
-    EXPECT_LT(f.couple_on_j * w, 0.0);
+    const auto orders = both_orders(c.geometry(), i, j, law);
+    for (int order = 0; order < 2; ++order) {
+      const ContactForces& f = orders[order];
+      ASSERT_GT(f.normal_force, 0.0);
+      EXPECT_DOUBLE_EQ(std::abs(f.couple_on_j), 0.5 * f.normal_force * c.side) << w << " order " << order;
+      EXPECT_LT(f.couple_on_j * w, 0.0) << w << " order " << order;
+    }
   }
 }
 
