@@ -6,9 +6,14 @@
 //   forces at the new positions (with the half-step velocities for the
 //   velocity-dependent terms: damping and the tangential spring)
 //   kick  (dt/2):  with the new forces.
-// It is second order, time reversible and symplectic for conservative forces,
-// so an undamped collision keeps its energy up to O(dt^2) fluctuations with no
-// drift (the energy test in tests/sim/forces relies on this). Matuttis' codes
+// It is second order, time reversible and symplectic for conservative forces.
+// The paper's elastic force has no potential, so only a collision that keeps
+// the contact length constant (faces head on, the energy test in
+// tests/sim/forces) keeps its energy to O(dt^2); an oblique one changes it by
+// a few per cent whatever dt (docs/ARCHITECTURE.md). The velocity-dependent
+// terms see the half-step velocities at the new positions, an error of order
+// dt in those forces: with them the scheme is first order
+// (tests/sim/integration measures both orders). Matuttis' codes
 // use a Gear predictor-corrector; velocity Verlet needs only the last force as
 // history, which keeps checkpoints small and resumes exact.
 #pragma once

@@ -82,14 +82,19 @@ std::vector<KeySpec> make_registry() {
               "one of its faces (with the resultant only, the paper's form, such a polygon rocks on); it "
               "does not damp a particle rocking from corner to corner (docs/ARCHITECTURE.md)."),
       real("law.k_coh", 0.0, 0.0, 1e12, "N/m", "Cohesion strength: F_coh = k_coh l (paper Eq. 0.1)."),
-      real("law.mu", 0.6, 0.0, 100.0, "", "Coulomb friction coefficient, static = dynamic (paper: 0.6)."),
+      real("law.mu", 0.6, 0.0, 100.0, "",
+           "Coulomb friction coefficient, static = dynamic (paper: 0.6). The limit is mu times the repulsive "
+           "part of the normal force (elastic + damping), not the net force: cohesion presses a contact "
+           "at zero load with Y A / l_c, and that holds it against sliding."),
       real("law.tangential_stiffness_ratio", 0.5, 0.0, 100.0, "",
            "Tangential spring stiffness as a fraction of the normal contact stiffness Y l / l_c."),
       real("law.tangential_damping", 1.0, 0.0, 1e3, "",
            "gamma_t of the tangential damping gamma_t sqrt(m_red k_t) v_t (dimensionless)."),
       choice("law.force_point", "crossing_midpoint", {"crossing_midpoint", "overlap_centroid"},
              "Where the contact forces act: the midpoint of the crossing points S1 S2 (paper) or the "
-             "centroid of the overlap polygon."),
+             "centroid of the overlap polygon. At the midpoint a face pressed flat and tilted is turned "
+             "further, at the centroid back; a grain glued on one contact can rock with growing swings at "
+             "the midpoint, and the crater's angles differ (docs/ARCHITECTURE.md, \"The force point\")."),
 
       real("integration.dt", 2e-6, 0.0, 1e-2, "s", "Time step (paper: 2e-6).", true),
       real("integration.gravity", 9.81, 0.0, 1e4, "m/s^2", "Gravitational acceleration, along -y."),

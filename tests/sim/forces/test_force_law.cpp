@@ -19,6 +19,7 @@ struct PairCase {
   int n_i, n_j;
   double k_coh;
   std::uint64_t seed;
+  bool damping_couple = false;
 };
 
 class IsolatedPair : public ::testing::TestWithParam<PairCase> {
@@ -57,6 +58,7 @@ class IsolatedPair : public ::testing::TestWithParam<PairCase> {
     WorldSettings s;
     s.gravity = Vec2::Zero();
     s.law.k_coh = c.k_coh;
+    s.law.damping_couple = c.damping_couple;
     World w(s);
     if (!swapped) {
       w.add_particle(a, 5000.0, va, wa);
@@ -101,7 +103,9 @@ INSTANTIATE_TEST_SUITE_P(
     Pairs, IsolatedPair,
     ::testing::Values(PairCase{15, 15, 0.0, 1}, PairCase{15, 15, 1e5, 2}, PairCase{15, 63, 3.5e5, 3},
                       PairCase{63, 63, 0.0, 4}, PairCase{4, 15, 1e5, 5}, PairCase{3, 63, 0.0, 6},
-                      PairCase{63, 15, 2e5, 7}, PairCase{15, 15, 3.5e5, 8}));
+                      PairCase{63, 15, 2e5, 7}, PairCase{15, 15, 3.5e5, 8},
+                      PairCase{15, 15, 1e5, 9, true}, PairCase{15, 63, 0.0, 10, true},
+                      PairCase{4, 15, 2e5, 11, true}));
 
 // A static overlap of two squares face to face: every term has a closed form.
 struct FaceContact {
@@ -241,6 +245,27 @@ TEST(ForceLaw, TangentialSpringIsLoadedIncrementallyAndCappedByCoulomb) {
     }
     ASSERT_TRUE(slid) << "order " << order;
     EXPECT_NEAR(spring, -law.mu * first.normal_force, 1e-12) << "order " << order;
+  }
+}
+
+// Cohesion does not lower the Coulomb limit: it is mu times the repulsive
+// part of the normal force. Here the cohesion (20 N) pulls harder than the
+// elastic repulsion (~10 N) pushes, so the net normal force attracts, and a
+// fast slip still meets a friction of mu times the repulsion. Both orders.
+TEST(ForceLaw, CoulombLimitIsMuTimesTheRepulsionEvenWhereCohesionPullsHarder) {
+  FaceContact c;
+  ContactLaw law = testing::elastic_only();
+  law.k_coh = 2e4;
+  law.mu = 0.6;
+  law.tangential_stiffness_ratio = 0.5;
+  const auto i = c.body(0.5 * c.side, Vec2::Zero());
+  const auto j = c.body(1.5 * c.side - c.depth, Vec2(0.0, 1.0));  // 1 m/s along the tangent
+  for (const ContactForces& f : both_orders(c.geometry(), i, j, law)) {
+    ASSERT_GT(f.cohesive_force, f.normal_force);
+    EXPECT_LT(f.force_on_j.x(), 0.0);  // the net normal force on j pulls it towards i
+    EXPECT_TRUE(f.sliding);
+    EXPECT_NEAR(std::abs(f.tangential_force), law.mu * f.normal_force, kRounding * f.normal_force);
+    EXPECT_NEAR(f.force_on_j.y(), -law.mu * f.normal_force, kRounding * f.normal_force);
   }
 }
 
