@@ -186,24 +186,45 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
   std::vector<fs::path> written;
   const fs::path out = sweep_dir / "figures";
   const vis::Table sweep = vis::read_csv(sweep_dir / "sweep.csv");
-  const vis::SweepColumns c;  // sweep.csv's own columns
-  if (!sweep.has(c.k_coh) || !sweep.has(c.angle_A)) return written;  // not a crater sweep over k_coh
+  vis::SweepColumns c;  // sweep.csv's own columns
+  if (!sweep.has(c.k_coh) || !sweep.has(c.angle_A)) return written;  // not a crater sweep
+  // The key the sweep varied (its `key` column reads key=value): the paper's
+  // figures are against k_coh; a sweep of another key is plotted against
+  // that key's value (a text key, such as law.force_point, has no axis: only
+  // the spectra and the outflow, labelled by value).
+  const std::vector<std::string> keys = sweep.strings("key");
+  const std::string varied = keys.empty() ? "law.k_coh" : keys.front().substr(0, keys.front().find('='));
+  const bool over_k_coh = varied == "law.k_coh";
+  vis::PlotOptions o;
+  bool numeric = over_k_coh;
+  if (!over_k_coh && sweep.has("value")) {
+    for (double v : sweep.numbers("value")) numeric |= std::isfinite(v);
+    const std::string unit = sweep.unit("value");
+    c.k_coh = "value";
+    o.x_scale = 1;
+    o.x_label = varied + (unit.empty() ? "" : " (" + unit + ")");
+  }
   fs::create_directories(out);
   auto save = [&](const vis::Figure& f, const std::string& name) {
     vis::save_png(f, out / name);
     written.push_back(out / name);
   };
-  save(vis::plot_angle_of_repose_AB(sweep, c), "fig6_angle_of_repose_AB.png");
-  save(vis::plot_angle_of_repose_C(sweep, c), "fig7_angle_of_repose_C.png");
-  save(vis::plot_contact_length(sweep, c), "fig3_contact_length.png");
-  save(vis::plot_contacts_per_particle(sweep, c), "fig9_contacts_per_particle.png");
-  save(vis::plot_persistence(sweep, c), "fig11_persistence.png");
+  if (numeric) {
+    save(vis::plot_angle_of_repose_AB(sweep, c, o), "fig6_angle_of_repose_AB.png");
+    save(vis::plot_angle_of_repose_C(sweep, c, o), "fig7_angle_of_repose_C.png");
+    save(vis::plot_contact_length(sweep, c, o), "fig3_contact_length.png");
+    save(vis::plot_contacts_per_particle(sweep, c, o), "fig9_contacts_per_particle.png");
+    save(vis::plot_persistence(sweep, c, o), "fig11_persistence.png");
+  }
   std::vector<vis::LabelledTable> spectra, outflows;
   const std::vector<std::string> runs = sweep.strings("run");
-  const std::vector<double> k = sweep.numbers(c.k_coh);
+  const std::vector<double> k = sweep.numbers(vis::SweepColumns().k_coh);
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const fs::path dir = sweep_dir / runs[r];
-    const std::string label = vis::k_coh_label(k[r]);
+    const std::string value = keys[r].substr(keys[r].find('=') + 1);
+    const std::string unit = sweep.has("value") ? sweep.unit("value") : std::string();
+    const std::string label =
+        over_k_coh ? vis::k_coh_label(k[r]) : varied + " = " + value + (unit.empty() ? "" : " " + unit);
     if (fs::exists(dir / "spectrum.csv")) spectra.push_back({label, vis::read_csv(dir / "spectrum.csv")});
     if (fs::exists(dir / "outflow.csv")) outflows.push_back({label, vis::read_csv(dir / "outflow.csv")});
   }

@@ -234,6 +234,8 @@ int main(int argc, char** argv) {
       if (!r.interrupted && r.figures)
         for (const fs::path& f : app::render_sweep_figures(sweep_out)) std::cout << "  " << f.string() << "\n";
 #endif
+      // The plots above show the runs that finished; the exit code is the failure's.
+      if (r.failure) std::rethrow_exception(r.failure);
       if (r.interrupted) {
         std::cout << "interrupted; run the same command again to continue the sweep\n";
         return kInterrupted;

@@ -433,13 +433,60 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       legend->GetPen()->SetColor(180, 180, 180);
       legend->SetSymbolWidth(static_cast<int>(std::lround(1.6 * font)));
       legend->SetPadding(std::max(4, font / 4));
+      // The legend box as vtkChartLegend sizes it (labels, symbol, padding),
+      // placed by us: inset from the axes so that they stay visible, in the
+      // asked-for place unless data lie under it, else in the corner with
+      // the fewest data under it (the preferred one first at a tie).
+      const int pad = std::max(4, font / 4), symbol = static_cast<int>(std::lround(1.6 * font));
+      int widest = 0;
+      for (const Prepared& p : prepared)
+        if (!p.pts.empty()) widest = std::max(widest, detail::text_extent(p.label, legend_font)[0]);
+      const double box_w = widest + 2.0 * pad + symbol;
+      const double box_h = plotted * (detail::text_extent("Tgyf", legend_font)[1] + pad) + pad;
+      const double x0 = left, y0 = bottom, x1 = W - right, y1 = H - top;
+      const double inset = std::max(4.0, font / 3.0);
       using C = PlotOptions::Corner;
-      const bool at_left = o.legend_corner == C::TopLeft || o.legend_corner == C::BottomLeft;
-      const bool at_top = o.legend_corner == C::TopLeft || o.legend_corner == C::TopRight;
-      legend->SetHorizontalAlignment(at_left ? vtkChartLegend::LEFT : vtkChartLegend::RIGHT);
-      legend->SetVerticalAlignment(o.legend_corner == C::Right ? vtkChartLegend::CENTER
-                                   : at_top                   ? vtkChartLegend::TOP
-                                                              : vtkChartLegend::BOTTOM);
+      auto origin_of = [&](C c) {  // the box's lower left corner
+        const double bx = (c == C::TopLeft || c == C::BottomLeft) ? x0 + inset : x1 - inset - box_w;
+        const double by = c == C::Right ? 0.5 * (y0 + y1 - box_h)
+                          : (c == C::TopLeft || c == C::TopRight) ? y1 - inset - box_h
+                                                                  : y0 + inset;
+        return std::make_pair(bx, by);
+      };
+      // Data under a box: the markers (with their size) and points along lines.
+      const double reach = 0.5 * std::max(7.0f, 0.42f * font);
+      auto to_pixels = [&](double x, double y) {
+        return std::make_pair(x0 + (x - xr.first) / (xr.second - xr.first) * (x1 - x0),
+                              y0 + (y - yr.first) / (yr.second - yr.first) * (y1 - y0));
+      };
+      auto covered = [&](C c) {
+        const auto [bx, by] = origin_of(c);
+        auto inside = [&](double px, double py) {
+          return px > bx - reach && px < bx + box_w + reach && py > by - reach && py < by + box_h + reach;
+        };
+        int n = 0;
+        for (const Prepared& p : prepared) {
+          for (std::size_t i = 0; i < p.pts.size(); ++i) {
+            const auto [px, py] = to_pixels(p.pts[i].first, p.pts[i].second);
+            n += inside(px, py);
+            if (p.style == PlotSeries::Style::Points || i + 1 == p.pts.size()) continue;
+            const auto [qx, qy] = to_pixels(p.pts[i + 1].first, p.pts[i + 1].second);
+            for (int m = 1; m < 8; ++m) n += inside(px + (qx - px) * m / 8.0, py + (qy - py) * m / 8.0);
+          }
+        }
+        return n;
+      };
+      C best = o.legend_corner;
+      int least = covered(best);
+      for (const C c : {C::TopRight, C::TopLeft, C::BottomRight, C::BottomLeft}) {
+        if (least == 0) break;
+        const int n = covered(c);
+        if (n < least) best = c, least = n;
+      }
+      const auto [bx, by] = origin_of(best);
+      legend->SetHorizontalAlignment(vtkChartLegend::CUSTOM);
+      legend->SetVerticalAlignment(vtkChartLegend::CUSTOM);
+      legend->SetPoint(static_cast<float>(bx), static_cast<float>(by));
     }
     auto add_text = [&](const std::string& text, double x, double y, int size, bool bold, double angle) {
       vtkNew<vtkTextActor> t;
@@ -535,7 +582,7 @@ Figure plot_spectra(const std::vector<LabelledTable>& runs, const std::string& x
 Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t,
                     const std::vector<std::string>& ys, PlotOptions o) {
   static const std::map<std::string, std::string> names = {
-      {"below", "drained (below the floor)"}, {"above", "above the outlet"}};
+      {"below", "discharged (below the outlet)"}, {"above", "above the outlet"}};
   std::vector<PlotSeries> series;
   std::string t_unit;
   for (const LabelledTable& run : runs) {

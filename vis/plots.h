@@ -57,6 +57,8 @@ struct PlotOptions {
   bool log_x = false, log_y = false;  // non-positive values are left out
   bool legend = true;                 // only with two or more series
   enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight, Right };  // Right: centre right
+  // Where the legend goes, inset from the axes; where data would lie under
+  // it, the corner with the fewest data under it instead.
   Corner legend_corner = Corner::TopRight;
   std::optional<std::pair<double, double>> x_range, y_range;
   // The values y can take (after y_scale), e.g. {0, 100} for a percentage:

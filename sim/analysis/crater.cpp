@@ -149,6 +149,14 @@ OutflowMeasurements measure_outflow(const OutflowSeries& series, const ClogCrite
   return o;
 }
 
+void clear_heap_metrics(MetricList& m) {
+  static const char* const kPrefixes[] = {"angle_of_repose_", "angle_fit_", "base_length_", "slope_area_",
+                                          "heap_C_", "raggedness_rms_"};
+  for (Metric& x : m)
+    for (const char* prefix : kPrefixes)
+      if (x.name.rfind(prefix, 0) == 0) x.value = nullptr;
+}
+
 MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* persistence,
                           const OutflowMeasurements* outflow) {
   const double d = m.diameter;

@@ -91,6 +91,12 @@ OutflowMeasurements measure_outflow(const OutflowSeries& series,
 MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* persistence = nullptr,
                           const OutflowMeasurements* outflow = nullptr);
 
+// The heaps' metrics (angles of repose and their fits, base lengths, slope
+// areas, heap C, raggedness) describe a drained crater: before the stopper is
+// removed the outlines are the flat top of the filling, to which Eq. 0.2 gives
+// some 67 deg. Sets them to null in `m` (a state before the opening).
+void clear_heap_metrics(MetricList& m);
+
 // CSV tables.
 // profile.csv: region (1 A, 2 B, 3 C, 0 over the outlet), bin, x_lo[m],
 //   x_hi[m], x_centre[m], top[m] (nan: empty bin), height[d].

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -11,8 +12,25 @@ namespace polygran {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
+timespec g_first_signal{};  // CLOCK_MONOTONIC, written before g_signal is set
 
-extern "C" void polygran_interrupt_handler(int sig) { g_signal = sig; }
+// Only async-signal-safe calls: clock_gettime, signal, raise.
+extern "C" void polygran_interrupt_handler(int sig) {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  if (g_signal == 0) {
+    g_first_signal = now;
+    g_signal = sig;
+    return;
+  }
+  const double since = static_cast<double>(now.tv_sec - g_first_signal.tv_sec) +
+                       1e-9 * static_cast<double>(now.tv_nsec - g_first_signal.tv_nsec);
+  if (since < kRepeatWindow) return;  // the first request, delivered again
+  // Blocked while this handler runs, the raised signal takes its default
+  // action (termination) as soon as the handler returns.
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
 
 }  // namespace
 
@@ -21,7 +39,7 @@ void install_interrupt_handlers() {
   std::memset(&sa, 0, sizeof sa);
   sa.sa_handler = polygran_interrupt_handler;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART | SA_RESETHAND;
+  sa.sa_flags = SA_RESTART;
   for (int sig : {SIGINT, SIGTERM})
     if (sigaction(sig, &sa, nullptr) != 0)
       throw std::runtime_error(std::string("cannot install the handler of signal ") +

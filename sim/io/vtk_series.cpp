@@ -409,7 +409,14 @@ std::vector<PvdEntry> read_pvd(const fs::path& pvd) {
   if (!fs::exists(pvd, ec))
     throw std::runtime_error("VTK collection '" + pvd.string() + "' does not exist");
   vtkSmartPointer<vtkXMLDataElement> root;
-  root.TakeReference(vtkXMLUtilities::ReadElementFromFile(pvd.c_str()));
+  {
+    // The parser's own report of a malformed file (a log line in colour) is
+    // left out: the message below names the file and what was expected.
+    const int shown = vtkObject::GetGlobalWarningDisplay();
+    vtkObject::GlobalWarningDisplayOff();
+    root.TakeReference(vtkXMLUtilities::ReadElementFromFile(pvd.c_str()));
+    vtkObject::SetGlobalWarningDisplay(shown);
+  }
   if (!root)
     throw std::runtime_error("VTK collection '" + pvd.string() + "' is not well-formed XML");
   const char* type = root->GetAttribute("type");
@@ -427,11 +434,11 @@ std::vector<PvdEntry> read_pvd(const fs::path& pvd) {
     const char* t = e->GetAttribute("timestep");
     const char* part = e->GetAttribute("part");
     const char* file = e->GetAttribute("file");
-    if (!file)
-      throw std::runtime_error("'" + pvd.string() + "': DataSet entry " + std::to_string(k) +
-                               " has no file attribute");
+    if (!file || !t)
+      throw std::runtime_error("'" + pvd.string() + "': DataSet entry " + std::to_string(k) + " has no " +
+                               (file ? "timestep" : "file") + " attribute");
     PvdEntry entry;
-    entry.timestep = t ? std::strtod(t, nullptr) : 0.0;
+    entry.timestep = std::strtod(t, nullptr);
     entry.part = part ? std::atoi(part) : 0;
     entry.file = file;
     entries.push_back(std::move(entry));
@@ -525,9 +532,10 @@ std::vector<double> VtkSeries::checked_times(int frames, int& listed) const {
       const std::string expected = frame_file(part, k);
       if (e.part != part || e.file != expected || e.timestep != entries[3 * k].timestep)
         throw std::runtime_error("'" + pvd.string() + "': entry " + std::to_string(3 * k + part) +
-                                 " is part " + std::to_string(e.part) + " file '" + e.file +
-                                 "', expected part " + std::to_string(part) + " file '" +
-                                 expected + "' at the time of its frame");
+                                 " is part " + std::to_string(e.part) + " file '" + e.file + "' at timestep " +
+                                 format_double(e.timestep) + ", expected part " + std::to_string(part) +
+                                 " file '" + expected + "' at its frame's timestep " +
+                                 format_double(entries[3 * k].timestep));
       if (!fs::exists(run_dir_ / e.file, ec))
         throw std::runtime_error("frame file '" + (run_dir_ / e.file).string() +
                                  "', listed in '" + pvd.string() + "', is missing");

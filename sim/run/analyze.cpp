@@ -88,6 +88,9 @@ analysis::MetricList analyze_frame(const Run& run, int frame) {
   const analysis::CraterMeasurements m =
       analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry, run_crater_options(run.config()));
   analysis::MetricList metrics = analysis::crater_metrics(m);
+  // A frame before the opening shows the filling, not heaps.
+  const DrainingProtocol& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
+  if (p.opening_time() < 0.0 || s.time < p.opening_time()) analysis::clear_heap_metrics(metrics);
   metrics.push_back(analysis::metric("frame", frame, "count"));
   metrics.push_back(analysis::metric("time", s.time, "s"));
   char name[32];
@@ -124,6 +127,7 @@ analysis::MetricList analyze_run(const Run& run) {
     const analysis::PersistenceResult persistence = analysis::persistence(
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
+    if (p.opening_time() < 0.0) analysis::clear_heap_metrics(metrics);
     add_run_metrics(metrics, run);
     add_protocol_metrics(metrics, p);
     analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);

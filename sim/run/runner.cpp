@@ -1,7 +1,9 @@
 #include "run/runner.h"
 
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
@@ -18,6 +20,14 @@ namespace polygran {
 namespace fs = std::filesystem;
 
 namespace {
+
+std::string file_contents(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read it");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 std::unique_ptr<Experiment> make_experiment(const Config& c, const std::optional<CraterScene>& crater) {
   if (crater) return std::make_unique<CraterExperiment>(*crater, c.draining());
@@ -123,12 +133,18 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
                            : ""));
   }
   r.experiment_ = make_experiment(config, r.crater_);
-  if (fs::exists(run_dir / "series.pvd") || fs::exists(run_dir / "checkpoint.pgc"))
+  // A series without a checkpoint is a start that was killed between its
+  // first frame and its first checkpoint (a fraction of a second): nothing
+  // can resume it, and this start replaces it.
+  if (fs::exists(run_dir / "checkpoint.pgc"))
     throw ConfigError(run_dir.string() +
                       ": this folder already holds a run; choose another output folder or "
                       "continue it with 'polygran resume " + run_dir.string() + "'");
   const bool folder_existed = fs::exists(run_dir), frames_existed = fs::exists(run_dir / "frames");
   const bool config_existed = fs::exists(run_dir / "config.toml");
+  // The user's own file may be that config.toml (run DIR/config.toml --out
+  // DIR): a failed start puts it back as it was.
+  const std::string config_before = config_existed ? file_contents(run_dir / "config.toml") : std::string();
   fs::create_directories(run_dir);
   try {
     write_file_atomically(run_dir / "config.toml", to_toml(config));
@@ -144,12 +160,21 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
     if (!folder_existed) {
       fs::remove_all(run_dir, ignored);
     } else {
-      // Only the files this start wrote (series.pvd and checkpoint.pgc did
-      // not exist, or it would have refused the folder).
+      // Only the files this start wrote (checkpoint.pgc did not exist, or
+      // it would have refused the folder; a series.pvd was one without a
+      // checkpoint, which nothing could resume).
       std::vector<fs::path> written = {run_dir / "series.pvd", run_dir / "checkpoint.pgc"};
       if (!config_existed) written.push_back(run_dir / "config.toml");
       for (const fs::path& f : written)
         if (fs::is_regular_file(f, ignored)) fs::remove(f, ignored);
+      if (config_existed) {
+        try {
+          write_file_atomically(run_dir / "config.toml", config_before);
+        } catch (const std::exception&) {
+          // The start's own error is the one to report; the folder could not
+          // be written to either way.
+        }
+      }
       if (!frames_existed) fs::remove_all(run_dir / "frames", ignored);
     }
     throw;
@@ -197,8 +222,8 @@ void check_unchanged(const std::string& saved_toml, const Config& now, const fs:
   const std::string changed = differing_keys(saved, now, may_change_on_resume);
   if (changed.empty()) return;
   throw ConfigError((run_dir / "config.toml").string() + ": keys differ from the run's start:" + changed +
-                    "\nexpected them unchanged (only run.max_time, run.threads and output.* may change on "
-                    "resume); restore them, or start a new run with the new values");
+                    "\nexpected them unchanged (only run.max_time, run.threads, output.* and analysis.* may "
+                    "change on resume); restore them, or start a new run with the new values");
 }
 
 }  // namespace
@@ -223,6 +248,11 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
   r.run_dir_ = run_dir;
   r.config_ = load_config((run_dir / "config.toml").string());
   r.world_ = std::make_unique<World>(r.config_.world_settings());
+  if (!fs::exists(run_dir / "checkpoint.pgc") && fs::exists(run_dir / "series.pvd"))
+    throw CheckpointError((run_dir / "checkpoint.pgc").string() +
+                          ": missing: the run was stopped during its start, before its first checkpoint; "
+                          "expected a run that got that far. Start it again with 'polygran run " +
+                          (run_dir / "config.toml").string() + " --out " + run_dir.string() + "'");
   const std::string state = load_checkpoint(run_dir / "checkpoint.pgc", *r.world_);
   nlohmann::json j;
   try {
@@ -264,6 +294,14 @@ void Run::write_checkpoint() const {
 }
 
 void Run::write_frame() {
+  // A change between steps (the stopper removed, k_coh set to 0) leaves the
+  // contacts of the last evaluation, made before it. The next step would
+  // evaluate them again first (dt = 0: nothing loaded, the same result); the
+  // frame does it now, so that it shows the contacts of the state it shows.
+  if (!world_->forces_valid()) {
+    world_->record_contact_details(true);
+    world_->compute_forces();
+  }
   series_->write_frame(*world_);
   const double interval = config_.real("output.frame_interval");
   // Frames sit on the grid k * interval of simulated time.

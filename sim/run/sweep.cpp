@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -61,9 +62,14 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
       if (std::find(names.begin(), names.end(), it.key()) == names.end()) names.push_back(it.key());
     docs.push_back(std::move(j));
   }
+  // The varied value as a number (a text key's value: nan; the key and run
+  // columns name it), with the key's unit.
+  std::string unit_of_key;
+  for (const KeySpec& k : config_keys())
+    if (k.key == key) unit_of_key = k.unit;
   std::ostringstream os;
   os.precision(17);
-  os << "key,run";
+  os << "key,run,value" << (unit_of_key.empty() ? "" : "[" + unit_of_key + "]") << ",status";
   for (const std::string& n : names) {
     std::string unit;
     for (const auto& j : docs)
@@ -72,7 +78,15 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
   }
   os << "\n";
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    os << key << "=" << runs[r].value << "," << runs[r].dir.filename().string();
+    const SweepRun& run = runs[r];
+    os << key << "=" << run.value << "," << run.dir.filename().string() << ",";
+    char* end = nullptr;
+    const double value = std::strtod(run.value.c_str(), &end);
+    if (end != run.value.c_str() && *end == '\0' && std::isfinite(value)) os << value;
+    else os << "nan";
+    // A failed run's row is nan throughout; its status tells it from a run
+    // whose quantities were not measurable (null in its metrics.json).
+    os << "," << (run.finished ? "finished" : run.status.rfind("failed", 0) == 0 ? "failed" : "interrupted");
     for (const std::string& n : names) {
       os << ",";
       const nlohmann::json& j = docs[r];
@@ -173,11 +187,11 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
   for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   // The table of the runs that finished, whichever failed (their rows are
-  // nan); then the first failure is reported.
+  // nan); the first failure is the caller's to report.
   result.interrupted = interrupt_requested();
   result.table = out / "sweep.csv";
   write_sweep_table(result.table, spec.key, result.runs);
-  if (failure) std::rethrow_exception(failure);
+  result.failure = failure;
   return result;
 }
 

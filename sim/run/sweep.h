@@ -8,6 +8,7 @@
 // metrics.json) are kept, interrupted ones resume from their checkpoints.
 #pragma once
 
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -38,6 +39,9 @@ struct SweepResult {
   std::filesystem::path table;  // out/sweep.csv
   bool interrupted = false;
   bool figures = true;  // output.figures of some run: the sweep's plots are wanted
+  // The first run's failure, if any run failed: the table and the plots hold
+  // the others; the caller reports it (and exits with its code).
+  std::exception_ptr failure;
 };
 
 using SweepLog = std::function<void(const std::string&)>;
@@ -46,7 +50,8 @@ using SweepLog = std::function<void(const std::string&)>;
 using SweepProgress = std::function<void(const std::filesystem::path& run_dir, const Progress&)>;
 
 // Validates every configuration first (nothing is written if one is
-// rejected), then runs them and writes out/sweep.csv. A run folder already
+// rejected), then runs them and writes out/sweep.csv; a run that fails is
+// noted in the result, not thrown (the table holds the others). A run folder already
 // there (the sweep run again) must hold a run made with the same settings
 // (else ConfigError): it is continued, or kept if it had finished.
 SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
@@ -56,9 +61,11 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
 // The folder name of one run of a sweep: key=value with '/' made safe.
 std::string sweep_run_name(const std::string& key, const std::string& value);
 
-// Collects the metrics.json files of `dirs` into one CSV table at `table`:
-// columns `key`, `run`, then every metric name (numbers; booleans as 0/1;
-// null as nan), in the order of the first run that has them.
+// Collects the metrics.json files of the runs into one CSV table at `table`:
+// columns `key` (key=value), `run` (its folder), `value` (the varied value as
+// a number, with the key's unit; nan for a text key), `status` (finished,
+// failed or interrupted), then every metric name (numbers; booleans as 0/1;
+// null as nan) in the order of the first run that has them.
 void write_sweep_table(const std::filesystem::path& table, const std::string& key,
                        const std::vector<SweepRun>& runs);
 

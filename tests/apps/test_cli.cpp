@@ -233,6 +233,51 @@ TEST(Cli, RunPrintsWhereItsFilesAreAndAnalyzeRepeatsTheMetrics) {
   EXPECT_NE(again.output.find("already holds a run"), std::string::npos) << again.output;
 }
 
+// A start killed between its first frame and its first checkpoint (SIGKILL,
+// a crash) leaves series.pvd without checkpoint.pgc. Nothing can resume that:
+// `resume` says so and how to start again, and `run` replaces it, giving
+// what a start in a new folder gives.
+TEST(Cli, AStartKilledBeforeItsFirstCheckpointIsStartedAgainNotResumed) {
+  const fs::path cfg = write_config("killed_start", kTiny);
+  const fs::path fresh = scratch("killed_start_fresh"), out = scratch("killed_start_out");
+  const std::string short_run = " --set run.max_time=0.01";
+  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(fresh.string()) + short_run).exit_code, 0);
+  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()) + short_run).exit_code, 0);
+  // The state such a start leaves: its config, frame 0 and the series.
+  fs::remove(out / "checkpoint.pgc");
+  fs::remove(out / "metrics.json");
+  for (const auto& e : fs::directory_iterator(out / "frames"))
+    if (e.path().filename().string().find("_000000.vtp") == std::string::npos) fs::remove(e.path());
+  const Result resumed = polygran("resume " + quote(out.string()));
+  EXPECT_EQ(resumed.exit_code, 3) << resumed.output;
+  EXPECT_NE(resumed.output.find("stopped during its start, before its first checkpoint"), std::string::npos)
+      << resumed.output;
+  EXPECT_NE(resumed.output.find("polygran run " + (out / "config.toml").string() + " --out " + out.string()),
+            std::string::npos)
+      << resumed.output;
+  const Result again = polygran("run " + quote((out / "config.toml").string()) + " --out " + quote(out.string()));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(read(out / "metrics.json"), read(fresh / "metrics.json"));
+  EXPECT_EQ(read(out / "checkpoint.pgc"), read(fresh / "checkpoint.pgc"));
+}
+
+// A start that fails to write its files leaves the folder as it found it,
+// the user's own config.toml there included (run DIR/config.toml --out DIR).
+TEST(Cli, AFailedStartPutsBackTheConfigTomlItFoundInTheFolder) {
+  const fs::path out = scratch("failed_start_out");
+  fs::create_directories(out);
+  const std::string mine = std::string("# my own notes\n") + kTiny;
+  std::ofstream(out / "config.toml") << mine;
+  std::ofstream(out / "frames") << "a file where the frame folder goes\n";
+  const Result r = polygran("run " + quote((out / "config.toml").string()) + " --out " + quote(out.string()) +
+                            " --set run.max_time=0.01");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("frames"), std::string::npos) << r.output;
+  EXPECT_EQ(read(out / "config.toml"), mine);
+  EXPECT_FALSE(fs::exists(out / "series.pvd"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.pgc"));
+}
+
 // The progress line prints t and run.max_time with the same decimals, enough
 // for a short max_time (was "t = 0.0004 / 0.00 s").
 TEST(Cli, ProgressLineShowsASmallMaxTimeWithTheDecimalsOfT) {
@@ -622,7 +667,37 @@ TEST(Cli, ASweepWithAFailingRunStillWritesTheTableOfTheOthers) {
   EXPECT_EQ(done[0], "integration.dt=2e-6");
   EXPECT_NE(done[angle], "nan") << "the finished run's row: " << rows[0];
   EXPECT_EQ(failed[0], "integration.dt=1e-4");
-  for (std::size_t k = 2; k < failed.size(); ++k) EXPECT_EQ(failed[k], "nan") << names[k];
+  // The varied value as a number and each run's status, so that a failure is
+  // told from a run whose quantities were not measurable.
+  ASSERT_GE(names.size(), 4u);
+  EXPECT_EQ(names[2], "value[s]");
+  EXPECT_EQ(names[3], "status");
+  EXPECT_EQ(std::stod(done[2]), 2e-6);
+  EXPECT_EQ(std::stod(failed[2]), 1e-4);
+  EXPECT_EQ(done[3], "finished");
+  EXPECT_EQ(failed[3], "failed");
+  for (std::size_t k = 4; k < failed.size(); ++k) EXPECT_EQ(failed[k], "nan") << names[k];
+}
+
+// A sweep of a key other than k_coh is plotted against that key: the x values
+// of its plots are the key's values, and its legends name the key. Its plots
+// are drawn although one run failed (the exit code is still the failure's).
+TEST(Cli, ASweepOfAnotherKeyIsPlottedAgainstThatKeyAndDrawsThePlotsOfTheRunsThatFinished) {
+  const fs::path cfg = write_config("tiny_sweep_mu", kTiny);
+  const fs::path out = scratch("sweep_mu");
+  const Result r = polygran("sweep " + quote(cfg.string()) + " --vary law.mu=0.3,0.9 --out " + quote(out.string()) +
+                            " --set run.max_time=0.12 --set output.figures=true --parallel 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "figures" / "fig6_angle_of_repose_AB.png")) << r.output;
+  const std::string table = read(out / "sweep.csv");
+  EXPECT_NE(table.find("\nlaw.mu=0.3,law.mu=0.3,0.29999999999999999,finished,"), std::string::npos) << table;
+  EXPECT_NE(table.find("\nlaw.mu=0.9,law.mu=0.9,0.90000000000000002,finished,"), std::string::npos) << table;
+  // A failing run (a time step far too large) leaves the others' plots.
+  const fs::path failing = scratch("sweep_dt_failing");
+  const Result f = polygran("sweep " + quote(cfg.string()) + " --vary integration.dt=2e-6,1e-4 --out " +
+                            quote(failing.string()) + " --set run.max_time=0.12 --set output.figures=true --parallel 1");
+  EXPECT_EQ(f.exit_code, 4) << f.output;
+  EXPECT_TRUE(fs::exists(failing / "figures" / "fig6_angle_of_repose_AB.png")) << f.output;
 }
 
 }  // namespace

@@ -100,6 +100,23 @@ TEST(Csv, SeriesGroupedByAColumn) {
   EXPECT_EQ(two[1].y.size(), 8u);
 }
 
+// A caption's time has three decimals, or as many more (up to six) as it
+// needs: frames 2e-5 s apart read apart. The clock's rounding (a sum of
+// steps) does not show.
+struct TimeCase {
+  double seconds;
+  const char* text;
+};
+class FormatTime : public ::testing::TestWithParam<TimeCase> {};
+TEST_P(FormatTime, ThreeDecimalsOrAsManyMoreAsTheTimeNeeds) {
+  EXPECT_EQ(detail::format_time(GetParam().seconds), GetParam().text);
+}
+INSTANTIATE_TEST_SUITE_P(Values, FormatTime,
+                         ::testing::Values(TimeCase{0.0, "0.000 s"}, TimeCase{0.8, "0.800 s"},
+                                           TimeCase{0.79999999999243, "0.800 s"}, TimeCase{0.00102, "0.00102 s"},
+                                           TimeCase{0.00104, "0.00104 s"}, TimeCase{1.2345678, "1.234568 s"},
+                                           TimeCase{12.5, "12.500 s"}));
+
 // Captions and legends print k_coh and other values as the paper does:
 // plain digits below 10,000, powers of ten above (and below 0.01).
 struct NumberCase {
@@ -208,6 +225,20 @@ TEST(Plots, AngleOfReposeABMatchesBaseline) {
   EXPECT_GT(count_near(f, palette::series(0)), 50);  // region A markers
   EXPECT_GT(count_near(f, palette::series(1)), 50);  // region B markers
   expect_baseline(f, "plot_angle_ab");
+}
+
+// The steepest point at the smallest k_coh lies where Fig. 6's legend goes
+// (top left): the legend moves to a corner free of data (top right here).
+TEST(Plots, LegendMovesOffTheDataToAFreeCorner) {
+  const char* sweep =
+      "k_coh_configured[N/m],angle_of_repose_A[deg],angle_of_repose_B[deg]\n"
+      "0,50,68\n"
+      "1e5,40,42\n"
+      "2e5,30,33\n"
+      "3e5,20,21\n";
+  const Figure f = plot_angle_of_repose_AB(parse_csv(sweep), {}, small());
+  EXPECT_GT(count_near(f, palette::series(1)), 50);
+  expect_baseline(f, "plot_legend_free_corner");
 }
 
 TEST(Plots, AngleOfReposeCGroupedMatchesBaseline) {

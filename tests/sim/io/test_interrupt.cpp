@@ -1,8 +1,10 @@
-// The interrupt flag: SIGINT / SIGTERM set it instead of killing the process,
-// and a second signal kills as usual.
+// The interrupt flag: SIGINT / SIGTERM set it instead of killing the process;
+// a second signal within kRepeatWindow is the same request, a later one kills
+// as usual.
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <ctime>
 
 #include "io/interrupt.h"
 
@@ -33,17 +35,36 @@ TEST(Interrupt, SigtermSetsTheFlagInsteadOfTerminating) {
   std::signal(SIGTERM, SIG_DFL);
 }
 
-TEST(InterruptDeathTest, ASecondSignalTerminatesTheProcess) {
+TEST(InterruptDeathTest, ASecondSignalAfterTheRepeatWindowTerminatesTheProcess) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
         install_interrupt_handlers();
         std::raise(SIGINT);
         if (!interrupt_requested()) std::_Exit(2);
-        std::raise(SIGINT);  // the handler was reset: default action
+        timespec wait{};
+        wait.tv_sec = static_cast<time_t>(kRepeatWindow) + 1;
+        nanosleep(&wait, nullptr);
+        std::raise(SIGINT);  // a new request: the default action
         std::_Exit(0);
       },
       ::testing::KilledBySignal(SIGINT), "");
+}
+
+// GNU timeout signals the program and then its process group: the same
+// request twice within microseconds, which must not kill the run before it
+// has written its checkpoint.
+TEST(InterruptDeathTest, TheSameRequestDeliveredTwiceAtOnceOnlySetsTheFlag) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        install_interrupt_handlers();
+        std::raise(SIGINT);
+        std::raise(SIGINT);
+        std::raise(SIGTERM);
+        std::_Exit(interrupt_requested() && interrupt_signal() == SIGINT ? 0 : 2);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 }  // namespace

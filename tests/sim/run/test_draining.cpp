@@ -7,6 +7,11 @@
 #include "run/config.h"
 #include "run/analyze.h"
 #include "run/runner.h"
+#include "io/frame_reader.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkPolyData.h>
 
 #include <unistd.h>
 
@@ -91,6 +96,56 @@ TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
     }
   }
   EXPECT_GT(compared, 30);
+  // Frame 0 shows the filling before the stopper was removed: no heaps.
+  const analysis::MetricList first = analyze_frame(run, 0);
+  for (const auto& x : first) {
+    if (x.name.rfind("angle_of_repose_", 0) == 0) {
+      EXPECT_TRUE(x.value.is_null()) << x.name << " = " << x.value;
+    }
+  }
+  for (const auto& x : read) {
+    if (x.name == "angle_of_repose_A") {
+      EXPECT_FALSE(x.value.is_null()) << "the last frame's heaps";
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A frame shows the contacts of the state it shows: the frame written at the
+// look that removes the stopper has no contact with it. (Removing a wall
+// leaves the last evaluation's contacts, made with it; the frame evaluates
+// them again first, as the next step would have.)
+TEST(Frames, NoContactWithAWallTheSameFrameShowsRemoved) {
+  // A frame at every look of the protocol, so one is written at the look
+  // that removes the stopper.
+  const Config c = tiny_crater({"run.max_time=0.1", "output.figures=false", "output.analysis=false",
+                                "output.frame_interval=0.001", "protocol.check_interval=0.001"});
+  const auto dir = std::filesystem::temp_directory_path() / ("polygran_frames_walls_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  polygran::Run run = polygran::Run::start(c, dir);
+  ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
+  int removals_seen = 0;
+  bool was_active = true;
+  for (int f = 0; f < run.series().frame_count(); ++f) {
+    const auto walls = read_polydata_file(run.series().frame_path(2, f));
+    vtkDataArray* active = walls->GetCellData()->GetArray("active");
+    ASSERT_NE(active, nullptr);
+    const FrameSnapshot frame = read_frame(dir, f);
+    int stopper = -1;
+    for (vtkIdType w = 0; w < walls->GetNumberOfCells(); ++w)
+      if (run.world().walls()[static_cast<std::size_t>(w)].name == "stopper") stopper = static_cast<int>(w);
+    ASSERT_GE(stopper, 0);
+    const bool is_active = active->GetTuple1(stopper) != 0;
+    if (was_active && !is_active) ++removals_seen;
+    was_active = is_active;
+    for (const analysis::ContactSample& k : frame.contacts) {
+      if (k.j >= 0) continue;
+      const int w = -1 - k.j;
+      EXPECT_NE(active->GetTuple1(w), 0) << "frame " << f << ": a contact of particle " << k.i
+                                         << " with wall " << w << ", removed in that frame";
+    }
+  }
+  EXPECT_EQ(removals_seen, 1) << "the stopper is removed within the run, in one frame";
   std::filesystem::remove_all(dir);
 }
 
@@ -112,8 +167,8 @@ analysis::MetricList metrics_of_finished_run(const Config& c, const std::string&
 }
 
 // A run that reaches run.max_time while the filling settles never removed the
-// stopper: it has no opening time (null, not a number that reads as a time)
-// and no outflow.
+// stopper: it has no opening time (null, not a number that reads as a time),
+// no outflow and no heaps.
 TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
   const analysis::MetricList m =
       metrics_of_finished_run(tiny_crater({"run.max_time=0.01", "output.figures=false"}), "never_opened");
@@ -122,6 +177,12 @@ TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
   EXPECT_EQ(value_of(m, "settled_before_opening"), false);
   EXPECT_TRUE(value_of(m, "outflow_rate").is_null());
   EXPECT_EQ(value_of(m, "discharged"), 0.0);
+  // No heaps yet: the flat top of the filling has no angle of repose.
+  for (const char* name : {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_AB", "angle_fit_A",
+                           "base_length_B", "slope_area_A", "raggedness_rms_AB", "heap_C_height"})
+    EXPECT_TRUE(value_of(m, name).is_null()) << name << " = " << value_of(m, name);
+  // The filling's contacts are measured all the same.
+  EXPECT_GT(value_of(m, "contact_count").get<double>(), 0.0);
 }
 
 // The clock is a sum of steps of dt, which falls off the decimal grid by its
