@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
   int parallel_runs = 0;
   CLI::App* sweep = app.add_subcommand("sweep", "One run per value of a key, and one table of all metrics");
   sweep->add_option("config", sweep_config, "Configuration file (TOML)")->required()->check(CLI::ExistingFile);
-  sweep->add_option("--vary", vary, "key=v1,v2,... e.g. law.k_coh=0,1e5,2e5")->required();
+  sweep->add_option("--vary", vary, "key=v1,v2,... (one key per sweep), e.g. law.k_coh=0,1e5,2e5")->required();
   sweep->add_option("--out", sweep_out, "Sweep folder (default: runs/<config name>-sweep)")->check(non_empty);
   sweep->add_option("--set", sweep_sets, "Override a key for every run (repeatable)");
   sweep->add_option("--parallel", parallel_runs, "Runs side by side (default 0: the number of cores)")

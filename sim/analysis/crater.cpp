@@ -144,8 +144,17 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
 OutflowMeasurements measure_outflow(const OutflowSeries& series, const ClogCriteria& criteria,
                                     double lo_fraction, double hi_fraction) {
   OutflowMeasurements o;
-  o.rate = steady_outflow_rate(series.t, series.below, lo_fraction, hi_fraction);
   o.stop = detect_flow_stop(series.t, series.below, series.above, criteria);
+  // The steady flow is the discharge up to its first stop: after a clog that
+  // broke (an arch that gave way, k_coh set to 0) the flow is another
+  // regime, and a window across the stop would fit a line through the
+  // plateau. A drained crater's count stays at its maximum after the stop,
+  // so its window is the same either way.
+  std::size_t n = series.t.size();
+  if (o.stop.stopped)
+    while (n > 0 && series.t[n - 1] > o.stop.t_stop) --n;
+  o.rate = steady_outflow_rate(Span<double>(series.t.data(), n), Span<double>(series.below.data(), n), lo_fraction,
+                               hi_fraction);
   return o;
 }
 

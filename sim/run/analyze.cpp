@@ -114,6 +114,9 @@ analysis::MetricList analyze_run(const Run& run) {
       // A hopper has no heaps beside the outlet: its measurements are the outflow and clogging.
       add_run_metrics(metrics, run);
       metrics.push_back(analysis::metric("outflow_rate", outflow.rate.rate, "particles/s"));
+      metrics.push_back(analysis::metric("outflow_fit_r_squared", outflow.rate.r_squared, "1"));
+      metrics.push_back(analysis::metric("outflow_fit_t_begin", outflow.rate.t_begin, "s"));
+      metrics.push_back(analysis::metric("outflow_fit_t_end", outflow.rate.t_end, "s"));
       metrics.push_back(analysis::metric("outlet_width", run.config().real("hopper.outlet_width"), "d"));
       add_protocol_metrics(metrics, p);
       analysis::write_time_series_csv(dir + "/outflow.csv", series.t,

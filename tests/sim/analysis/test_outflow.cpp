@@ -1,9 +1,11 @@
 // Outflow rate and clog detection on plain time series (Sec. 5, Fig. 8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "analysis/crater.h"
 #include "analysis/outflow.h"
 #include "analysis_test_support.h"
 
@@ -57,6 +59,34 @@ TEST_P(OutflowRateTest, SteadyPartOfALinearDischargeGivesItsRate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Crater, OutflowRateTest, ::testing::Values(50.0, 150.0, 400.0));
+
+// A clog that breaks: 100 /s, a plateau of 0.3 s with material over the
+// outlet, then 400 /s (cohesion switched off). The rate is the flow's before
+// its first stop, fitted exactly (linear counts); a window of 20-80 % of the
+// final count would straddle the plateau and fit neither flow.
+TEST(OutflowRate, IsThatOfTheFlowBeforeItsFirstStop) {
+  OutflowSeries series;
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * 0.005;
+    const double first = 100.0 * (std::clamp(t, 0.1, 0.5) - 0.1);
+    const double second = 400.0 * (std::clamp(t, 0.8, 1.2) - 0.8);
+    series.t.push_back(t);
+    series.below.push_back(first + second);
+    series.above.push_back(t < 1.2 ? 20.0 : 0.0);
+  }
+  ClogCriteria c;
+  c.hold_time = 0.2;
+  const OutflowMeasurements o = measure_outflow(series, c);
+  ASSERT_TRUE(o.stop.stopped);
+  EXPECT_TRUE(o.stop.clogged);
+  EXPECT_TRUE(o.stop.resumed);
+  ASSERT_TRUE(o.rate.valid);
+  EXPECT_NEAR(o.rate.rate, 100.0, 1e-9 * 100.0);
+  EXPECT_LE(o.rate.t_end, o.stop.t_stop);
+  // Without the stop the same fit spans the plateau.
+  const RateFit across = steady_outflow_rate(series.t, series.below);
+  EXPECT_GT(std::abs(across.rate - 100.0), 10.0);
+}
 
 TEST(OutflowRate, ExplicitWindowAndNoOutflow) {
   const Series s = discharge(100.0, 0.0, 1.0, 1.5, 5, 5);
