@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 
@@ -26,6 +27,12 @@ const std::vector<std::string>& figure_kinds() {
 
 namespace {
 
+std::string seconds_text(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g s", t);
+  return buf;
+}
+
 // Asked for by name (not only through "all").
 bool named(const FigureRequest& r, const std::string& kind) {
   return std::find(r.what.begin(), r.what.end(), kind) != r.what.end();
@@ -36,10 +43,9 @@ bool wants(const FigureRequest& r, const std::string& kind) {
   return kind != "animation" && std::find(r.what.begin(), r.what.end(), "all") != r.what.end();
 }
 
-// The crater overlay of a run's final state: regions, outline histograms
-// and the slope lines of the measured angles (paper Fig. 1).
-vis::CraterOverlay crater_overlay(const Run& run, vis::FrameData& frame) {
-  const analysis::CraterMeasurements m = measure_run_crater(run);
+// The crater overlay of a measured state: regions, outline histograms and
+// the slope lines of the measured angles (paper Fig. 1).
+vis::CraterOverlay crater_overlay(const analysis::CraterMeasurements& m, vis::FrameData& frame) {
   auto regions = vtkSmartPointer<vtkIntArray>::New();
   regions->SetName("region");
   regions->SetNumberOfValues(static_cast<vtkIdType>(m.labels.size()));
@@ -86,38 +92,42 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   const int count = static_cast<int>(series.size());
   const int index = frame_index(run_dir.string(), r.frame, count);
 
-  // What the run's state allows, decided before any figure is drawn: a
-  // refused request leaves no figure behind. The crater and clogging figures
-  // need the run's state (its checkpoint: the analysis, the protocol) drawn
-  // with the frame written from that state: the last frame of a finished run.
-  // An interrupted run's checkpoint is later than its last frame, and the
-  // figure would mix two moments. Asked for by name, a figure that cannot be
-  // drawn is an error; under "all" it is left out.
+  // What the run allows, decided before any figure is drawn: a refused
+  // request leaves no figure behind. The crater and clogging figures need the
+  // run's checkpoint (its geometry, the protocol's times). The crater figure
+  // of the last frame of a finished run is measured from the run's state, as
+  // metrics.json is; that of any other frame from the frame's files, as
+  // `analyze --frame` measures it; before the stopper was removed there are
+  // no heaps to draw. The clogging figure shows the last frame written
+  // before the clog was detected and, after k_coh was set to 0, the first
+  // frame half a protocol.clog_time later (the arch giving way). Asked for by
+  // name, a figure that cannot be drawn is an error; under "all" it is left out.
   std::optional<Run> opened;
-  bool draw_crater = false, draw_clogging = false;
-  int clogged_frame = -1;  // the last frame written before cohesion was switched off
+  bool draw_crater = false, draw_clogging = false, crater_from_state = false;
+  int clogged_frame = -1, released_frame = -1;
   if (wants(r, "crater") || wants(r, "clogging")) {
-    std::string why_not;
     if (!fs::exists(run_dir / "checkpoint.pgc")) {
-      why_not = "the run folder has no checkpoint.pgc";
+      if (named(r, "crater") || named(r, "clogging"))
+        throw UsageError(run_dir.string() + ": cannot render the crater or clogging figure: the run folder has no "
+                         "checkpoint.pgc");
     } else {
       opened.emplace(Run::open(run_dir));
-      const double t_state = opened->world().time();
-      if (index != count - 1 || !(std::abs(series[index].time - t_state) <= 0.5 * opened->world().settings().dt))
-        why_not = "they are drawn from the run's state (checkpoint at t = " + std::to_string(t_state) +
-                  " s) with the frame written from it, and frame " + std::to_string(index) + " (t = " +
-                  std::to_string(series[index].time) + " s) is not that frame (resume an interrupted run "
-                  "to its end; layers, speed, contacts, kinetic_energy and force_chains draw any frame)";
-    }
-    if (!why_not.empty() && (named(r, "crater") || named(r, "clogging")))
-      throw UsageError(run_dir.string() + ": cannot render the crater or clogging figure: " + why_not);
-    if (why_not.empty()) {
       const Run& run = *opened;
       const std::string scene = run.config().text("run.scene");
-      draw_crater = wants(r, "crater") && run.crater() && scene == "crater";
-      if (named(r, "crater") && !draw_crater)
-        throw UsageError(run_dir.string() + ": cannot render the crater figure: the run is a " + scene +
-                         ", not a crater");
+      const double t_state = run.world().time();
+      crater_from_state =
+          index == count - 1 && std::abs(series[index].time - t_state) <= 0.5 * run.world().settings().dt;
+      if (wants(r, "crater")) {
+        std::string why_not;
+        if (!run.crater() || scene != "crater")
+          why_not = "the run is a " + scene + ", not a crater";
+        else if (!stopper_removed_by(run, series[index].time))
+          why_not = "frame " + std::to_string(index) + " (t = " + seconds_text(series[index].time) +
+                    ") shows the filling before the stopper was removed: no heaps yet";
+        draw_crater = why_not.empty();
+        if (named(r, "crater") && !draw_crater)
+          throw UsageError(run_dir.string() + ": cannot render the crater figure: " + why_not);
+      }
       if (wants(r, "clogging") && run.crater()) {  // a crater or a hopper
         const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
         if (p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining) {
@@ -125,6 +135,10 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
           clogged_frame = 0;
           for (int k = 0; k < count; ++k)
             if (series[k].time <= p.clog_detected_time()) clogged_frame = k;
+          const double released_at = p.clog_detected_time() + 0.5 * run.config().real("protocol.clog_time");
+          released_frame = count - 1;
+          for (int k = count - 1; k > clogged_frame; --k)
+            if (series[k].time >= released_at) released_frame = k;
         }
       }
       if (named(r, "clogging") && !draw_clogging)
@@ -158,13 +172,19 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   if (wants(r, "force_chains")) save(vis::render_force_chains(frame, options), "force_chains" + suffix + ".png");
   if (draw_crater) {
     vis::FrameData with_regions = vis::load_frame(run_dir, index);
-    const vis::CraterOverlay overlay = crater_overlay(*opened, with_regions);
-    save(vis::render_crater(with_regions, overlay, options), "crater.png");
+    const analysis::CraterMeasurements m =
+        crater_from_state ? measure_run_crater(*opened) : measure_frame_crater(*opened, index);
+    const vis::CraterOverlay overlay = crater_overlay(m, with_regions);
+    save(vis::render_crater(with_regions, overlay, options), "crater" + suffix + ".png");
   }
   if (draw_clogging)
-    save(vis::render_clogging(vis::load_frame(run_dir, clogged_frame), frame, options), "clogging.png");
+    save(vis::render_clogging(vis::load_frame(run_dir, clogged_frame), vis::load_frame(run_dir, released_frame),
+                              options),
+         "clogging.png");
   if (wants(r, "outflow") && has_outflow) {
     vis::PlotOptions o;
+    o.width = r.plot_width;
+    o.height = r.plot_width * 3 / 4;
     o.title = "Outflow";
     save(vis::plot_outflow({{run_dir.filename().string(), vis::read_csv(run_dir / "outflow.csv")}}, "t",
                            {"below", "above"}, o),
@@ -182,7 +202,7 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   return written;
 }
 
-std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
+std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir, int width) {
   std::vector<fs::path> written;
   const fs::path out = sweep_dir / "figures";
   const vis::Table sweep = vis::read_csv(sweep_dir / "sweep.csv");
@@ -195,7 +215,10 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
   const std::vector<std::string> keys = sweep.strings("key");
   const std::string varied = keys.empty() ? "law.k_coh" : keys.front().substr(0, keys.front().find('='));
   const bool over_k_coh = varied == "law.k_coh";
-  vis::PlotOptions o;
+  vis::PlotOptions sized;
+  sized.width = width;
+  sized.height = width * 3 / 4;
+  vis::PlotOptions o = sized;
   bool numeric = over_k_coh;
   if (!over_k_coh && sweep.has("value")) {
     for (double v : sweep.numbers("value")) numeric |= std::isfinite(v);
@@ -228,8 +251,8 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir) {
     if (fs::exists(dir / "spectrum.csv")) spectra.push_back({label, vis::read_csv(dir / "spectrum.csv")});
     if (fs::exists(dir / "outflow.csv")) outflows.push_back({label, vis::read_csv(dir / "outflow.csv")});
   }
-  if (!spectra.empty()) save(vis::plot_spectra(spectra), "fig10_spectra.png");
-  if (!outflows.empty()) save(vis::plot_outflow(outflows), "outflow.png");
+  if (!spectra.empty()) save(vis::plot_spectra(spectra, "wavenumber", "power_AB", sized), "fig10_spectra.png");
+  if (!outflows.empty()) save(vis::plot_outflow(outflows, "t", {"below"}, sized), "outflow.png");
   return written;
 }
 

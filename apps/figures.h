@@ -11,10 +11,14 @@ namespace polygran::app {
 // Figure kinds: layers, crater, speed, contacts, kinetic_energy,
 // force_chains, clogging, outflow, animation ("all": every kind that
 // applies; "animation" only when asked).
+// Plots are drawn this wide (4:3) unless a width is asked for.
+inline constexpr int kPlotWidth = 1200;  // px
+
 struct FigureRequest {
   std::vector<std::string> what = {"all"};
   int frame = -1;       // series.pvd entry; negative counts from the end
-  int width = 1600;     // px
+  int width = 1600;     // px, of the scenes
+  int plot_width = kPlotWidth;  // px, of the plots (outflow)
 };
 
 // Renders into run_dir/figures/ and returns the files written. Throws
@@ -24,9 +28,10 @@ std::vector<std::filesystem::path> render_run_figures(const std::filesystem::pat
                                                       const FigureRequest& request);
 
 // The paper's plots from a sweep folder's sweep.csv (and each run's
-// spectrum.csv and outflow.csv), into sweep_dir/figures/; none (and no
-// folder) if the table is not that of a crater sweep over k_coh.
-std::vector<std::filesystem::path> render_sweep_figures(const std::filesystem::path& sweep_dir);
+// spectrum.csv and outflow.csv), into sweep_dir/figures/, `width` pixels wide
+// (4:3); none (and no folder) if the table is not that of a crater sweep.
+std::vector<std::filesystem::path> render_sweep_figures(const std::filesystem::path& sweep_dir,
+                                                        int width = kPlotWidth);
 
 const std::vector<std::string>& figure_kinds();
 

@@ -170,8 +170,13 @@ int main(int argc, char** argv) {
       render->add_option("--frame", request.frame, "Frame of series.pvd (negative: from the end; default -1, the last)");
   CLI::Option* render_what = render->add_option("--what", what,
                      "Comma-separated kinds: all, layers, crater, speed, contacts, kinetic_energy, force_chains, "
-                     "clogging, outflow, animation");
-  render->add_option("--width", request.width, "Image width in pixels")->check(CLI::Range(128, 16384));
+                     "clogging, outflow, animation. --frame selects the frame of layers, crater (any frame after "
+                     "the stopper was removed), speed, contacts, kinetic_energy and force_chains; clogging shows "
+                     "the last frame before the clog and one half a protocol.clog_time after k_coh was set to 0; "
+                     "outflow and animation cover the whole run");
+  CLI::Option* render_width =
+      render->add_option("--width", request.width, "Image width in pixels (scenes 1600, plots 1200 by default)")
+          ->check(CLI::Range(128, 16384));
 #endif
 
   bool markdown = false;
@@ -250,7 +255,7 @@ int main(int argc, char** argv) {
         if (render_frame->count() > 0 || render_what->count() > 0)
           throw UsageError(dir.string() + ": a sweep folder's plots take no --frame or --what (they are drawn "
                            "from sweep.csv); render one of its runs for those");
-        files = app::render_sweep_figures(dir);
+        files = app::render_sweep_figures(dir, render_width->count() > 0 ? request.width : app::kPlotWidth);
         if (files.empty())
           throw UsageError(dir.string() + ": its sweep.csv has no crater columns (k_coh_configured, "
                            "angle_of_repose_A): the plots of a sweep are those of a crater sweep (paper Figs. 3, "
@@ -258,7 +263,12 @@ int main(int argc, char** argv) {
       } else {
         request.what.clear();
         std::stringstream list(what);
-        for (std::string kind; std::getline(list, kind, ',');) request.what.push_back(kind);
+        for (std::string kind; std::getline(list, kind, ',');) {
+          // "layers, speed" as well as "layers,speed"
+          kind.erase(0, kind.find_first_not_of(" \t"));
+          kind.erase(kind.find_last_not_of(" \t") + 1);
+          request.what.push_back(kind);
+        }
         if (request.what.empty()) request.what.push_back("");
         const auto& kinds = app::figure_kinds();
         for (const std::string& kind : request.what) {
@@ -268,6 +278,7 @@ int main(int argc, char** argv) {
           std::cerr << "\n";
           return kUsage;
         }
+        if (render_width->count() > 0) request.plot_width = request.width;
         files = app::render_run_figures(dir, request);
       }
       for (const fs::path& f : files) std::cout << f.string() << "\n";

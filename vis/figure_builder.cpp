@@ -154,6 +154,21 @@ std::string format_number(double v, int significant) {
   return mant + "·10" + superscript(e);
 }
 
+std::vector<std::string> linear_tick_labels(const std::vector<double>& ticks) {
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
+  double biggest = 0;
+  for (double v : ticks) biggest = std::max(biggest, std::fabs(v));
+  const bool scientific = biggest >= 1e5 || (biggest > 0 && biggest < 1e-3);
+  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  std::vector<std::string> labels;
+  for (double v : ticks) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    labels.push_back(scientific ? format_number(v, 3) : std::string(buf));
+  }
+  return labels;
+}
+
 std::string power_of_ten(int e) {
   if (!unicode_text()) return "1e" + std::to_string(e);
   return "10" + superscript(e);
@@ -544,7 +559,9 @@ void SceneFigure::add_colorbar(vtkLookupTable* lut, double lo, double hi, bool l
         labels.emplace_back(y1, format_number(hi, 2));
       }
     } else {
-      for (double t : nice_ticks(lo, hi, 5)) labels.emplace_back(y_of(t), format_number(t, 3));
+      const std::vector<double> ticks = nice_ticks(lo, hi, 5);
+      const std::vector<std::string> text = linear_tick_labels(ticks);
+      for (std::size_t k = 0; k < ticks.size(); ++k) labels.emplace_back(y_of(ticks[k]), text[k]);
     }
   }
   // Colour blocks are drawn as a flat 2D actor with one colour per cell.

@@ -42,6 +42,12 @@ std::string format_length(double metres);
 
 // Round "nice" ticks (1, 2, 5 x 10^k) covering [lo, hi], about `target` of them.
 std::vector<double> nice_ticks(double lo, double hi, int target = 5);
+
+// Labels of evenly spaced ticks (nice_ticks), all in one style: the same
+// number of decimals, enough for the step ("0.014", "0.010", "0.008"), or
+// powers of ten for all of them when the largest is 1e5 or more or below
+// 1e-3.
+std::vector<std::string> linear_tick_labels(const std::vector<double>& ticks);
 // Ticks of a log scale over [lo, hi] (0 < lo < hi): the powers of ten inside
 // it, every decade or every 2nd, 3rd, 5th, 10th, 20th, ... (exponents that are
 // multiples of the step, the smallest step that gives at most max_labels,

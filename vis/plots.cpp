@@ -328,17 +328,8 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       }
     } else {
       const std::vector<double> t = detail::nice_ticks(r.first, r.second, target);
-      const double step = t.size() > 1 ? t[1] - t[0] : 1;
-      double biggest = 0;
-      for (double v : t) biggest = std::max(biggest, std::fabs(v));
-      const bool scientific = biggest >= 1e5 || (biggest > 0 && biggest < 1e-3);
-      // The same number of decimals on every tick, enough for the step.
-      const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-      for (double v : t) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-        ticks.emplace_back(v, scientific ? detail::format_number(v, 3) : std::string(buf));
-      }
+      const std::vector<std::string> text = detail::linear_tick_labels(t);
+      for (std::size_t k = 0; k < t.size(); ++k) ticks.emplace_back(t[k], text[k]);
     }
     return ticks;
   };
@@ -501,6 +492,9 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     const double plot_cx = left + 0.5 * (W - left - right), plot_cy = bottom + 0.5 * (H - bottom - top);
     if (!o.x_label.empty()) add_text(o.x_label, plot_cx, margin + 0.6 * font, font, false, 0);
     if (!o.y_label.empty()) add_text(o.y_label, margin + 0.6 * font, plot_cy, font, false, 90);
+    // An empty plot says so (every value null, e.g. heap C before any grain
+    // reached the collecting floor), rather than look like a failed drawing.
+    if (plotted == 0) add_text("no data: every value is null or not finite", plot_cx, plot_cy, font, false, 0);
     if (!o.title.empty()) {
       vtkNew<vtkTextActor> title;
       title->SetInput(o.title.c_str());

@@ -363,6 +363,13 @@ Figure render_field(const FrameData& frame, const std::string& array, const Figu
   const bool log_scale = o.log_scale;
   if (log_scale && !(lo > 0)) lo = min_positive < 1e300 ? min_positive : hi * 1e-6;
   if (log_scale && !(hi > lo)) hi = lo * 10;
+  // Contact numbers on one scale from 0 to at least 6 (the triangular
+  // lattice's), so that the colours of two frames or two runs compare and a
+  // frame without contacts is the low end, not the top, of the bar.
+  if (array == "contacts" && !o.range && !log_scale && info.integral && lo >= 0) {
+    lo = 0;
+    hi = std::max(hi, 6.0);
+  }
   const bool discrete = info.integral && !log_scale && hi - lo <= 24;
   vtkSmartPointer<vtkLookupTable> lut;
   if (discrete) {

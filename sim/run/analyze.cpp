@@ -80,17 +80,38 @@ analysis::CraterMeasurements measure_run_crater(const Run& run) {
       run.crater()->geometry, run_crater_options(run.config()));
 }
 
-analysis::MetricList analyze_frame(const Run& run, int frame) {
+namespace {
+
+void require_crater(const Run& run) {
   if (!run.crater() || run.config().text("run.scene") != "crater")
     throw std::runtime_error(run.run_dir().string() + ": frame analysis measures craters; this run is a " +
                              run.config().text("run.scene"));
+}
+
+analysis::CraterMeasurements measure_snapshot(const Run& run, const FrameSnapshot& s) {
+  return analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry, run_crater_options(run.config()));
+}
+
+}  // namespace
+
+analysis::CraterMeasurements measure_frame_crater(const Run& run, int frame) {
+  require_crater(run);
+  return measure_snapshot(run, read_frame(run.run_dir(), frame));
+}
+
+bool stopper_removed_by(const Run& run, double t) {
+  if (!run.crater()) return false;
+  const DrainingProtocol& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
+  return p.opening_time() >= 0.0 && t >= p.opening_time();
+}
+
+analysis::MetricList analyze_frame(const Run& run, int frame) {
+  require_crater(run);
   const FrameSnapshot s = read_frame(run.run_dir(), frame);
-  const analysis::CraterMeasurements m =
-      analysis::measure_crater(s.grains(), s.contacts, run.crater()->geometry, run_crater_options(run.config()));
+  const analysis::CraterMeasurements m = measure_snapshot(run, s);
   analysis::MetricList metrics = analysis::crater_metrics(m);
   // A frame before the opening shows the filling, not heaps.
-  const DrainingProtocol& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
-  if (p.opening_time() < 0.0 || s.time < p.opening_time()) analysis::clear_heap_metrics(metrics);
+  if (!stopper_removed_by(run, s.time)) analysis::clear_heap_metrics(metrics);
   metrics.push_back(analysis::metric("frame", frame, "count"));
   metrics.push_back(analysis::metric("time", s.time, "s"));
   char name[32];
@@ -130,7 +151,7 @@ analysis::MetricList analyze_run(const Run& run) {
     const analysis::PersistenceResult persistence = analysis::persistence(
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
-    if (p.opening_time() < 0.0) analysis::clear_heap_metrics(metrics);
+    if (!stopper_removed_by(run, w.time())) analysis::clear_heap_metrics(metrics);
     add_run_metrics(metrics, run);
     add_protocol_metrics(metrics, p);
     analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);

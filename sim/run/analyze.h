@@ -24,4 +24,13 @@ analysis::MetricList analyze_frame(const Run& run, int frame);
 // the final frame's regions and by the figures).
 analysis::CraterMeasurements measure_run_crater(const Run& run);
 
+// The same measurements of frame `frame` of the run's series, read back from
+// its .vtp files (which list every contact of that step). Throws
+// std::runtime_error if the run is not a crater or the frame cannot be read.
+analysis::CraterMeasurements measure_frame_crater(const Run& run, int frame);
+
+// Whether the stopper had been removed by time t (s): the heaps of the
+// measurements above exist only then (docs/metrics.md).
+bool stopper_removed_by(const Run& run, double t);
+
 }  // namespace polygran

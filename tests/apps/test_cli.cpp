@@ -368,16 +368,24 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   ASSERT_TRUE(fs::exists(broken / "checkpoint.pgc"));
   ASSERT_FALSE(fs::exists(broken / "metrics.json")) << "the run ended before the signal";
 
-  // The crater figure of an interrupted run would draw its last frame with
-  // the later checkpoint's analysis: refused by name, left out of "all".
+  // The crater figure of an interrupted run's last frame is measured from
+  // that frame's files (the checkpoint is later): drawn if the stopper had
+  // been removed by then, else refused by name, naming why, and left out of
+  // "all".
   if (polygran("render --help").exit_code == 0) {  // built with the vis layer
     const Result crater = polygran("render " + quote(broken.string()) + " --what crater");
-    EXPECT_EQ(crater.exit_code, 2) << crater.output;
-    EXPECT_NE(crater.output.find("is not that frame"), std::string::npos) << crater.output;
+    if (crater.exit_code == 0) {
+      EXPECT_TRUE(fs::exists(broken / "figures" / "crater.png")) << crater.output;
+    } else {
+      EXPECT_EQ(crater.exit_code, 2) << crater.output;
+      EXPECT_NE(crater.output.find("before the stopper was removed"), std::string::npos) << crater.output;
+    }
+    const bool drawn = crater.exit_code == 0;
+    fs::remove_all(broken / "figures");
     const Result all = polygran("render " + quote(broken.string()));
     EXPECT_EQ(all.exit_code, 0) << all.output;
     EXPECT_TRUE(fs::exists(broken / "figures" / "layers.png"));
-    EXPECT_FALSE(fs::exists(broken / "figures" / "crater.png"));
+    EXPECT_EQ(fs::exists(broken / "figures" / "crater.png"), drawn);
   }
 
   // The same interrupted run as one of a sweep's, analysed meanwhile (which
@@ -634,6 +642,54 @@ TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
             std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out / "figures"));
+}
+
+// The width (from its PNG header) of an image file.
+std::pair<unsigned, unsigned> png_size(const fs::path& png) {
+  const std::string b = read(png);
+  auto be32 = [&](std::size_t at) {
+    return (unsigned(static_cast<unsigned char>(b.at(at))) << 24) |
+           (unsigned(static_cast<unsigned char>(b.at(at + 1))) << 16) |
+           (unsigned(static_cast<unsigned char>(b.at(at + 2))) << 8) | unsigned(static_cast<unsigned char>(b.at(at + 3)));
+  };
+  return {be32(16), be32(20)};
+}
+
+// The tiny crater run to 0.12 s (drained in part) into a scratch folder.
+fs::path short_tiny_run(const std::string& name) {
+  const fs::path cfg = write_config("tiny_" + name, kTiny);
+  const fs::path out = scratch(name);
+  const Result r = polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()) + " --set run.max_time=0.12");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
+}
+
+// --width sizes the plots too (4:3), and the kinds may be listed with spaces.
+TEST(Cli, RenderWidthSizesThePlotsAsWellAsTheScenes) {
+  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  const fs::path out = short_tiny_run("render_width");
+  const Result r = polygran("render " + quote(out.string()) + " --what 'outflow, layers' --width 640");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(png_size(out / "figures" / "outflow.png"), std::make_pair(640u, 480u));
+  EXPECT_EQ(png_size(out / "figures" / "layers.png").first, 640u);
+}
+
+// The crater figure (Fig. 1) of any frame after the stopper was removed,
+// measured from that frame's files; a frame of the filling before it has no
+// heaps, and asking for its crater figure says so.
+TEST(Cli, TheCraterFigureOfAnEarlierFrameIsDrawnFromThatFrame) {
+  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  const fs::path out = short_tiny_run("crater_frames");
+  const Result before = polygran("render " + quote(out.string()) + " --what crater --frame 0");
+  EXPECT_EQ(before.exit_code, 2) << before.output;
+  EXPECT_NE(before.output.find("before the stopper was removed"), std::string::npos) << before.output;
+  EXPECT_FALSE(fs::exists(out / "figures"));
+  const Result earlier = polygran("render " + quote(out.string()) + " --what crater --frame -2");
+  ASSERT_EQ(earlier.exit_code, 0) << earlier.output;
+  bool drawn = false;
+  for (const auto& e : fs::directory_iterator(out / "figures"))
+    drawn |= e.path().filename().string().rfind("crater_", 0) == 0;
+  EXPECT_TRUE(drawn) << earlier.output;
 }
 
 // A run of a sweep that fails (a time step far too large blows it up) is

@@ -241,6 +241,18 @@ TEST(Plots, LegendMovesOffTheDataToAFreeCorner) {
   expect_baseline(f, "plot_legend_free_corner");
 }
 
+// Every value null (no heap C yet): the plot says so instead of showing an
+// empty frame.
+TEST(Plots, APlotWithoutDataSaysSo) {
+  const char* sweep =
+      "k_coh_configured[N/m],angle_of_repose_A[deg],angle_of_repose_B[deg],angle_of_repose_C[deg]\n"
+      "0,30,31,nan\n"
+      "1e5,40,42,nan\n";
+  const Figure f = plot_angle_of_repose_C(parse_csv(sweep), {}, small());
+  EXPECT_EQ(count_near(f, palette::series(0)), 0);
+  expect_baseline(f, "plot_no_data");
+}
+
 TEST(Plots, AngleOfReposeCGroupedMatchesBaseline) {
   PlotOptions o = small();
   o.group_by = "series";

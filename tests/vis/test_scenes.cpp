@@ -228,8 +228,10 @@ TEST(Field, IntegerArrayGetsOneColourPerValue) {
   o.edges = Edges::Off;
   const Figure fig = render_field(f, "contacts", o);
   const std::vector<Particle> ps = test::heap(24, 8, 2, kR);
+  // The fixture's contact numbers run 0..5; the scale of contacts runs from
+  // 0 to at least 6, so that frames compare: class k is viridis(k / 6).
   for (std::size_t k = 0; k < 6; ++k)
-    EXPECT_TRUE(close(at_world(fig, 0, ps[k].x, ps[k].y), palette::viridis(static_cast<double>(k % 6) / 5.0), 3))
+    EXPECT_TRUE(close(at_world(fig, 0, ps[k].x, ps[k].y), palette::viridis(static_cast<double>(k % 6) / 6.0), 3))
         << "contacts = " << k % 6;
 }
 
