@@ -38,7 +38,11 @@ void install_interrupt_handlers() {
   struct sigaction sa;
   std::memset(&sa, 0, sizeof sa);
   sa.sa_handler = polygran_interrupt_handler;
+  // Each handler runs with both signals blocked, so that one cannot
+  // interrupt the other between reading and writing the first signal's time.
   sigemptyset(&sa.sa_mask);
+  sigaddset(&sa.sa_mask, SIGINT);
+  sigaddset(&sa.sa_mask, SIGTERM);
   sa.sa_flags = SA_RESTART;
   for (int sig : {SIGINT, SIGTERM})
     if (sigaction(sig, &sa, nullptr) != 0)

@@ -344,6 +344,38 @@ TEST(Cli, CtrlCWhileAFinishedRunIsDrawnExits130AndResumeFinishesIt) {
   EXPECT_TRUE(fs::exists(out / "figures" / "speed.png"));
 }
 
+// GNU timeout -s INT signals the program and then its process group: two
+// SIGINTs microseconds apart. The run takes them for one request: it writes
+// its checkpoint, exits 130 and resumes. (Whether the second arrives after
+// the first was handled is up to the scheduler, so this end-to-end check
+// need not fail with a handler that a second signal kills; the handler's own
+// test, InterruptDeathTest.TheSameRequestDeliveredTwiceAtOnceOnlySetsTheFlag,
+// does.)
+TEST(Cli, TwoSigintsAtOnceAsTimeoutSendsThemStopTheRunWithItsCheckpoint) {
+  const fs::path cfg = write_config("tiny_two_sigints", kTiny);
+  const fs::path out = scratch("two_sigints");
+  pid_t pid;
+  const std::string out_arg = out.string(), cfg_arg = cfg.string();
+  const char* argv[] = {POLYGRAN_EXE, "run", cfg_arg.c_str(), "--out", out_arg.c_str(), nullptr};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  ASSERT_EQ(posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, const_cast<char**>(argv), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  for (int k = 0; k < 600 && !fs::exists(out / "frames" / "particles_000002.vtp"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_TRUE(fs::exists(out / "checkpoint.pgc"));
+  const Result resumed = polygran("resume " + quote(out.string()));
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+}
+
 TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   const fs::path cfg = write_config("tiny_resume", kTiny);
   const fs::path straight = scratch("straight"), broken = scratch("broken");
