@@ -134,7 +134,8 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
           draw_clogging = true;
           clogged_frame = 0;
           for (int k = 0; k < count; ++k)
-            if (series[k].time <= p.clog_detected_time()) clogged_frame = k;
+            // (The frame at the detecting step is written after k_coh = 0.)
+            if (series[k].time < p.clog_detected_time()) clogged_frame = k;
           const double released_at = p.clog_detected_time() + 0.5 * run.config().real("protocol.clog_time");
           released_frame = count - 1;
           for (int k = count - 1; k > clogged_frame; --k)

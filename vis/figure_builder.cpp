@@ -176,12 +176,12 @@ std::string power_of_ten(int e) {
 
 std::string format_time(double s) {
   if (!std::isfinite(s)) return "n/a";
-  if (!(std::fabs(s) >= 1e-3 || s == 0)) return format_number(s) + " s";
-  // Three decimals, or as many more (up to six) as the time needs: frames
-  // 2e-5 s apart must not all read 0.001 s. The clock is a sum of steps, off
-  // its decimal grid by rounding (0.79999999999243), so the time is first
-  // rounded to 1e-9 s.
+  // The clock is a sum of steps, off its decimal grid by rounding
+  // (0.79999999999243; 250 steps of 4e-6 s: 0.00099999999999999829), so the
+  // time is first rounded to 1e-9 s. Then three decimals, or as many more (up
+  // to six) as the time needs: frames 2e-5 s apart must not all read 0.001 s.
   const double t = std::round(s * 1e9) / 1e9;
+  if (!(std::fabs(t) >= 1e-3 || t == 0)) return format_number(s) + " s";
   int decimals = 3;
   while (decimals < 6 && std::fabs(t - std::round(t * std::pow(10.0, decimals)) / std::pow(10.0, decimals)) > 1e-12)
     ++decimals;

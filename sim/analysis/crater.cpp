@@ -142,28 +142,31 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
 }
 
 OutflowMeasurements measure_outflow(const OutflowSeries& series, const ClogCriteria& criteria,
-                                    double lo_fraction, double hi_fraction) {
+                                    double lo_fraction, double hi_fraction, double regime_end) {
   OutflowMeasurements o;
   o.stop = detect_flow_stop(series.t, series.below, series.above, criteria);
   // The steady flow is the discharge up to its first stop: after a clog that
-  // broke (an arch that gave way, k_coh set to 0) the flow is another
-  // regime, and a window across the stop would fit a line through the
-  // plateau. A drained crater's count stays at its maximum after the stop,
-  // so its window is the same either way.
+  // broke (an arch that gave way) the flow is another regime, and a window
+  // across the stop would fit a line through the plateau; so is the flow
+  // after k_coh was set to 0 (regime_end), which the protocol may do before
+  // this stop (it counts the delay before the first grain leaves as no flow).
+  // A drained crater's count stays at its maximum after the stop, so its
+  // window is the same either way.
+  const double end = o.stop.stopped ? std::min(o.stop.t_stop, regime_end) : regime_end;
   std::size_t n = series.t.size();
-  if (o.stop.stopped)
-    while (n > 0 && series.t[n - 1] > o.stop.t_stop) --n;
+  while (n > 0 && series.t[n - 1] > end) --n;
   o.rate = steady_outflow_rate(Span<double>(series.t.data(), n), Span<double>(series.below.data(), n), lo_fraction,
                                hi_fraction);
   return o;
 }
 
-void clear_heap_metrics(MetricList& m) {
-  static const char* const kPrefixes[] = {"angle_of_repose_", "angle_fit_", "base_length_", "slope_area_",
-                                          "heap_C_", "raggedness_rms_"};
-  for (Metric& x : m)
-    for (const char* prefix : kPrefixes)
-      if (x.name.rfind(prefix, 0) == 0) x.value = nullptr;
+void clear_heaps(CraterMeasurements& m) {
+  m.slope_A = SlopeMeasurement();
+  m.slope_B = SlopeMeasurement();
+  m.heap_C = HeapMeasurement();
+  m.spectrum_A = PowerSpectrum();
+  m.spectrum_B = PowerSpectrum();
+  m.spectrum_AB = PowerSpectrum();
 }
 
 MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* persistence,

@@ -18,6 +18,7 @@
 // heights above y_collect; the outline over the outlet is kept for the CSV.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -82,20 +83,25 @@ struct OutflowMeasurements {
   FlowStop stop;
 };
 
+// The rate is fitted over the discharge up to its first stop and up to
+// `regime_end` (s): the time the law changed (k_coh set to 0 on a clog the
+// protocol detected), after which the flow is another regime.
 OutflowMeasurements measure_outflow(const OutflowSeries& series,
                                     const ClogCriteria& criteria = ClogCriteria(),
-                                    double lo_fraction = 0.2, double hi_fraction = 0.8);
+                                    double lo_fraction = 0.2, double hi_fraction = 0.8,
+                                    double regime_end = std::numeric_limits<double>::infinity());
 
 // Every scalar as a named metric with its unit (the content of metrics.json).
 // The persistence and outflow metrics are added when given.
 MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* persistence = nullptr,
                           const OutflowMeasurements* outflow = nullptr);
 
-// The heaps' metrics (angles of repose and their fits, base lengths, slope
-// areas, heap C, raggedness) describe a drained crater: before the stopper is
-// removed the outlines are the flat top of the filling, to which Eq. 0.2 gives
-// some 67 deg. Sets them to null in `m` (a state before the opening).
-void clear_heap_metrics(MetricList& m);
+// The heaps (slopes A and B, heap C, their spectra) exist once the stopper
+// is removed: before, the outlines are the flat top of the filling, to which
+// Eq. 0.2 gives some 67 deg. Resets them to "not measured" in `m` (a state
+// before the opening), so that their metrics are null and spectrum.csv has
+// no modes; the outlines (profile.csv) and the contact statistics stay.
+void clear_heaps(CraterMeasurements& m);
 
 // CSV tables.
 // profile.csv: region (1 A, 2 B, 3 C, 0 over the outlet), bin, x_lo[m],

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 namespace polygran {
@@ -56,7 +57,10 @@ analysis::OutflowMeasurements measure_outflow_after_opening(const analysis::Outf
   }
   analysis::ClogCriteria clog;
   clog.hold_time = c.real("protocol.clog_time");
-  return analysis::measure_outflow(after, clog);
+  // A clog the protocol detected ended the run or set k_coh = 0 there.
+  const double regime_end =
+      p.clog_detected_time() >= 0.0 ? p.clog_detected_time() : std::numeric_limits<double>::infinity();
+  return analysis::measure_outflow(after, clog, 0.2, 0.8, regime_end);
 }
 
 // A run's state lists every contact: its outlines are those of the heaps,
@@ -102,16 +106,17 @@ analysis::CraterMeasurements measure_frame_crater(const Run& run, int frame) {
 bool stopper_removed_by(const Run& run, double t) {
   if (!run.crater()) return false;
   const DrainingProtocol& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
-  return p.opening_time() >= 0.0 && t >= p.opening_time();
+  // The state at the look that removes the stopper is still the filling's.
+  return p.opening_time() >= 0.0 && t > p.opening_time();
 }
 
 analysis::MetricList analyze_frame(const Run& run, int frame) {
   require_crater(run);
   const FrameSnapshot s = read_frame(run.run_dir(), frame);
-  const analysis::CraterMeasurements m = measure_snapshot(run, s);
-  analysis::MetricList metrics = analysis::crater_metrics(m);
+  analysis::CraterMeasurements m = measure_snapshot(run, s);
   // A frame before the opening shows the filling, not heaps.
-  if (!stopper_removed_by(run, s.time)) analysis::clear_heap_metrics(metrics);
+  if (!stopper_removed_by(run, s.time)) analysis::clear_heaps(m);
+  analysis::MetricList metrics = analysis::crater_metrics(m);
   metrics.push_back(analysis::metric("frame", frame, "count"));
   metrics.push_back(analysis::metric("time", s.time, "s"));
   char name[32];
@@ -145,13 +150,13 @@ analysis::MetricList analyze_run(const Run& run) {
       analysis::write_metrics_json(dir + "/metrics.json", metrics);
       return metrics;
     }
-    const analysis::CraterMeasurements m = measure_run_crater(run);
+    analysis::CraterMeasurements m = measure_run_crater(run);
+    if (!stopper_removed_by(run, w.time())) analysis::clear_heaps(m);
     const analysis::GrainsView grains = analysis::grains_view(w.particles());
     const std::vector<analysis::Pair> end_pairs = analysis::contact_pairs(w.contacts());
     const analysis::PersistenceResult persistence = analysis::persistence(
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
-    if (!stopper_removed_by(run, w.time())) analysis::clear_heap_metrics(metrics);
     add_run_metrics(metrics, run);
     add_protocol_metrics(metrics, p);
     analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);

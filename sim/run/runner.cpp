@@ -21,6 +21,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A folder a start left when it was killed between its first frame and its
+// first checkpoint: series.pvd listing frame 0 alone, no checkpoint, no
+// analysis. Anything else without a checkpoint (a series of more frames, a
+// checkpoint deleted or not copied) is not to be replaced or restarted.
+bool killed_start(const fs::path& run_dir) {
+  if (fs::exists(run_dir / "checkpoint.pgc") || !fs::exists(run_dir / "series.pvd")) return false;
+  if (fs::exists(run_dir / "metrics.json")) return false;
+  try {
+    return read_pvd(run_dir / "series.pvd").size() <= 3;  // three parts per frame
+  } catch (const std::exception&) {
+    return false;  // an unreadable series is not a start's
+  }
+}
+
 std::string file_contents(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot read it");
@@ -133,13 +147,18 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
                            : ""));
   }
   r.experiment_ = make_experiment(config, r.crater_);
-  // A series without a checkpoint is a start that was killed between its
-  // first frame and its first checkpoint (a fraction of a second): nothing
-  // can resume it, and this start replaces it.
+  // A start that was killed between its first frame and its first
+  // checkpoint (a fraction of a second) left what nothing can resume: this
+  // start replaces it. Any other series is a run's.
   if (fs::exists(run_dir / "checkpoint.pgc"))
     throw ConfigError(run_dir.string() +
                       ": this folder already holds a run; choose another output folder or "
                       "continue it with 'polygran resume " + run_dir.string() + "'");
+  if (fs::exists(run_dir / "series.pvd") && !killed_start(run_dir))
+    throw ConfigError(run_dir.string() +
+                      ": this folder holds a run's series.pvd (more than its first frame, or an analysis) but no "
+                      "checkpoint.pgc; expected an empty folder or a start stopped before its first "
+                      "checkpoint. Choose another output folder, or remove this one");
   const bool folder_existed = fs::exists(run_dir), frames_existed = fs::exists(run_dir / "frames");
   const bool config_existed = fs::exists(run_dir / "config.toml");
   // The user's own file may be that config.toml (run DIR/config.toml --out
@@ -248,7 +267,7 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
   r.run_dir_ = run_dir;
   r.config_ = load_config((run_dir / "config.toml").string());
   r.world_ = std::make_unique<World>(r.config_.world_settings());
-  if (!fs::exists(run_dir / "checkpoint.pgc") && fs::exists(run_dir / "series.pvd"))
+  if (killed_start(run_dir))
     throw CheckpointError((run_dir / "checkpoint.pgc").string() +
                           ": missing: the run was stopped during its start, before its first checkpoint; "
                           "expected a run that got that far. Start it again with 'polygran run " +

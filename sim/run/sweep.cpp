@@ -62,8 +62,8 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
       if (std::find(names.begin(), names.end(), it.key()) == names.end()) names.push_back(it.key());
     docs.push_back(std::move(j));
   }
-  // The varied value as a number (a text key's value: nan; the key and run
-  // columns name it), with the key's unit.
+  // The varied value as a number (a flag's as 0 / 1, a text key's nan: the
+  // key and run columns name it), with the key's unit.
   std::string unit_of_key;
   for (const KeySpec& k : config_keys())
     if (k.key == key) unit_of_key = k.unit;
@@ -82,11 +82,15 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
     os << key << "=" << run.value << "," << run.dir.filename().string() << ",";
     char* end = nullptr;
     const double value = std::strtod(run.value.c_str(), &end);
-    if (end != run.value.c_str() && *end == '\0' && std::isfinite(value)) os << value;
+    if (run.value == "true" || run.value == "false") os << (run.value == "true" ? 1 : 0);  // as metric flags
+    else if (end != run.value.c_str() && *end == '\0' && std::isfinite(value)) os << value;
     else os << "nan";
     // A failed run's row is nan throughout; its status tells it from a run
     // whose quantities were not measurable (null in its metrics.json).
-    os << "," << (run.finished ? "finished" : run.status.rfind("failed", 0) == 0 ? "failed" : "interrupted");
+    os << "," << (run.finished                          ? "finished"
+                  : run.status.rfind("failed", 0) == 0 ? "failed"
+                  : run.status.empty()                 ? "not started"
+                                                       : "interrupted");
     for (const std::string& n : names) {
       os << ",";
       const nlohmann::json& j = docs[r];

@@ -63,8 +63,8 @@ std::string sweep_run_name(const std::string& key, const std::string& value);
 
 // Collects the metrics.json files of the runs into one CSV table at `table`:
 // columns `key` (key=value), `run` (its folder), `value` (the varied value as
-// a number, with the key's unit; nan for a text key), `status` (finished,
-// failed or interrupted), then every metric name (numbers; booleans as 0/1;
+// a number, with the key's unit; a flag as 0/1, a text key nan), `status`
+// (finished, failed, interrupted or not started), then every metric name (numbers; booleans as 0/1;
 // null as nan) in the order of the first run that has them.
 void write_sweep_table(const std::filesystem::path& table, const std::string& key,
                        const std::vector<SweepRun>& runs);

@@ -243,11 +243,22 @@ TEST(Cli, AStartKilledBeforeItsFirstCheckpointIsStartedAgainNotResumed) {
   const std::string short_run = " --set run.max_time=0.01";
   ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(fresh.string()) + short_run).exit_code, 0);
   ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()) + short_run).exit_code, 0);
-  // The state such a start leaves: its config, frame 0 and the series.
-  fs::remove(out / "checkpoint.pgc");
-  fs::remove(out / "metrics.json");
+  // The state such a start leaves: its config.toml, frame 0 and a series.pvd
+  // that lists frame 0 alone.
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename() != "config.toml" && e.path().filename() != "frames" &&
+        e.path().filename() != "series.pvd")
+      fs::remove_all(e.path());
   for (const auto& e : fs::directory_iterator(out / "frames"))
     if (e.path().filename().string().find("_000000.vtp") == std::string::npos) fs::remove(e.path());
+  {
+    std::istringstream pvd(read(out / "series.pvd"));
+    std::string kept;
+    for (std::string line; std::getline(pvd, line);)
+      if (line.find("<DataSet") == std::string::npos || line.find("_000000.vtp") != std::string::npos)
+        kept += line + "\n";
+    std::ofstream(out / "series.pvd", std::ios::trunc) << kept;
+  }
   const Result resumed = polygran("resume " + quote(out.string()));
   EXPECT_EQ(resumed.exit_code, 3) << resumed.output;
   EXPECT_NE(resumed.output.find("stopped during its start, before its first checkpoint"), std::string::npos)
@@ -259,6 +270,19 @@ TEST(Cli, AStartKilledBeforeItsFirstCheckpointIsStartedAgainNotResumed) {
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(read(out / "metrics.json"), read(fresh / "metrics.json"));
   EXPECT_EQ(read(out / "checkpoint.pgc"), read(fresh / "checkpoint.pgc"));
+  // A whole run without its checkpoint (deleted, or left out of a copy) is
+  // not such a start: run refuses to replace it, resume says only what is
+  // missing, and the folder is left as it was.
+  fs::remove(fresh / "checkpoint.pgc");
+  const std::string series = read(fresh / "series.pvd");
+  const Result replace = polygran("run " + quote(cfg.string()) + " --out " + quote(fresh.string()) + short_run);
+  EXPECT_EQ(replace.exit_code, 2) << replace.output;
+  EXPECT_NE(replace.output.find("but no checkpoint.pgc"), std::string::npos) << replace.output;
+  EXPECT_EQ(read(fresh / "series.pvd"), series);
+  EXPECT_TRUE(fs::exists(fresh / "metrics.json"));
+  const Result resume_whole = polygran("resume " + quote(fresh.string()));
+  EXPECT_EQ(resume_whole.exit_code, 3) << resume_whole.output;
+  EXPECT_EQ(resume_whole.output.find("Start it again"), std::string::npos) << resume_whole.output;
 }
 
 // A start that fails to write its files leaves the folder as it found it,
@@ -403,10 +427,23 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   // The crater figure of an interrupted run's last frame is measured from
   // that frame's files (the checkpoint is later): drawn if the stopper had
   // been removed by then, else refused by name, naming why, and left out of
-  // "all".
+  // "all". Which of the two, the checkpoint's opening time and the last
+  // frame's time say (analyze writes the first, series.pvd lists the second).
   if (polygran("render --help").exit_code == 0) {  // built with the vis layer
+    ASSERT_EQ(polygran("analyze " + quote(broken.string())).exit_code, 0);
+    std::smatch opened_at, last_time;
+    const std::string metrics = read(broken / "metrics.json"), pvd = read(broken / "series.pvd");
+    ASSERT_TRUE(std::regex_search(metrics, opened_at,
+                                  std::regex(R"re("stopper_opened_at"\s*:\s*\{[^}]*"value"\s*:\s*([^\s,}]+))re")))
+        << metrics;
+    std::string t_last;
+    const std::regex timestep(R"re(timestep="([^"]+)")re");
+    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), timestep); it != std::sregex_iterator(); ++it)
+      t_last = (*it)[1];
+    const bool expect_drawn = opened_at[1] != "null" && std::stod(t_last) > std::stod(opened_at[1]);
     const Result crater = polygran("render " + quote(broken.string()) + " --what crater");
-    if (crater.exit_code == 0) {
+    if (expect_drawn) {
+      EXPECT_EQ(crater.exit_code, 0) << crater.output;
       EXPECT_TRUE(fs::exists(broken / "figures" / "crater.png")) << crater.output;
     } else {
       EXPECT_EQ(crater.exit_code, 2) << crater.output;

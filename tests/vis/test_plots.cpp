@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(Values, FormatTime,
                          ::testing::Values(TimeCase{0.0, "0.000 s"}, TimeCase{0.8, "0.800 s"},
                                            TimeCase{0.79999999999243, "0.800 s"}, TimeCase{0.00102, "0.00102 s"},
                                            TimeCase{0.00104, "0.00104 s"}, TimeCase{1.2345678, "1.234568 s"},
-                                           TimeCase{12.5, "12.500 s"}));
+                                           TimeCase{12.5, "12.500 s"}, TimeCase{0.00099999999999999829, "0.001 s"}));
 
 // Captions and legends print k_coh and other values as the paper does:
 // plain digits below 10,000, powers of ten above (and below 0.01).

@@ -88,6 +88,25 @@ TEST(OutflowRate, IsThatOfTheFlowBeforeItsFirstStop) {
   EXPECT_GT(std::abs(across.rate - 100.0), 10.0);
 }
 
+// The law changed (k_coh set to 0) before the series' own stop: the fit ends
+// there. A change before anything left the box leaves no rate to fit.
+TEST(OutflowRate, EndsWhereTheLawChanged) {
+  OutflowSeries series;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * 0.005;
+    series.t.push_back(t);
+    // 100 /s until 0.4 s, then 300 /s (k_coh = 0 at 0.4 s) until 0.8 s.
+    series.below.push_back(100.0 * (std::clamp(t, 0.1, 0.4) - 0.1) + 300.0 * (std::clamp(t, 0.4, 0.8) - 0.4));
+    series.above.push_back(t < 0.8 ? 20.0 : 0.0);
+  }
+  const OutflowMeasurements o = measure_outflow(series, ClogCriteria(), 0.2, 0.8, 0.4);
+  ASSERT_TRUE(o.rate.valid);
+  EXPECT_NEAR(o.rate.rate, 100.0, 1e-9 * 100.0);
+  EXPECT_LE(o.rate.t_end, 0.4);
+  const OutflowMeasurements early = measure_outflow(series, ClogCriteria(), 0.2, 0.8, 0.05);
+  EXPECT_FALSE(early.rate.valid);
+}
+
 TEST(OutflowRate, ExplicitWindowAndNoOutflow) {
   const Series s = discharge(100.0, 0.0, 1.0, 1.5, 5, 5);
   const RateFit f = fit_rate(s.t, s.below, 0.0975, 0.9025);  // samples 0.1 .. 0.9
