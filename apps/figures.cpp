@@ -207,33 +207,19 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir, int width)
   std::vector<fs::path> written;
   const fs::path out = sweep_dir / "figures";
   const vis::Table sweep = vis::read_csv(sweep_dir / "sweep.csv");
-  vis::SweepColumns c;  // sweep.csv's own columns
-  if (!sweep.has(c.k_coh) || !sweep.has(c.angle_A)) return written;  // not a crater sweep
-  // The key the sweep varied (its `key` column reads key=value): the paper's
-  // figures are against k_coh; a sweep of another key is plotted against
-  // that key's value (a text key, such as law.force_point, has no axis: only
-  // the spectra and the outflow, labelled by value).
-  const std::vector<std::string> keys = sweep.strings("key");
-  const std::string varied = keys.empty() ? "law.k_coh" : keys.front().substr(0, keys.front().find('='));
-  const bool over_k_coh = varied == "law.k_coh";
+  if (!sweep.has(vis::SweepColumns().k_coh) || !sweep.has(vis::SweepColumns().angle_A)) return written;  // not a crater sweep
   vis::PlotOptions sized;
   sized.width = width;
   sized.height = width * 3 / 4;
-  vis::PlotOptions o = sized;
-  bool numeric = over_k_coh;
-  if (!over_k_coh && sweep.has("value")) {
-    for (double v : sweep.numbers("value")) numeric |= std::isfinite(v);
-    const std::string unit = sweep.unit("value");
-    c.k_coh = "value";
-    o.x_scale = 1;
-    o.x_label = varied + (unit.empty() ? "" : " (" + unit + ")");
-  }
+  const vis::SweepAxis axis = vis::sweep_axis(sweep, sized);
   fs::create_directories(out);
   auto save = [&](const vis::Figure& f, const std::string& name) {
     vis::save_png(f, out / name);
     written.push_back(out / name);
   };
-  if (numeric) {
+  const vis::SweepColumns& c = axis.columns;
+  const vis::PlotOptions& o = axis.options;
+  if (axis.numeric) {
     save(vis::plot_angle_of_repose_AB(sweep, c, o), "fig6_angle_of_repose_AB.png");
     save(vis::plot_angle_of_repose_C(sweep, c, o), "fig7_angle_of_repose_C.png");
     save(vis::plot_contact_length(sweep, c, o), "fig3_contact_length.png");
@@ -242,13 +228,9 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir, int width)
   }
   std::vector<vis::LabelledTable> spectra, outflows;
   const std::vector<std::string> runs = sweep.strings("run");
-  const std::vector<double> k = sweep.numbers(vis::SweepColumns().k_coh);
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const fs::path dir = sweep_dir / runs[r];
-    const std::string value = keys[r].substr(keys[r].find('=') + 1);
-    const std::string unit = sweep.has("value") ? sweep.unit("value") : std::string();
-    const std::string label =
-        over_k_coh ? vis::k_coh_label(k[r]) : varied + " = " + value + (unit.empty() ? "" : " " + unit);
+    const std::string& label = axis.run_labels[r];
     if (fs::exists(dir / "spectrum.csv")) spectra.push_back({label, vis::read_csv(dir / "spectrum.csv")});
     if (fs::exists(dir / "outflow.csv")) outflows.push_back({label, vis::read_csv(dir / "outflow.csv")});
   }

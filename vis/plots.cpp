@@ -598,6 +598,35 @@ Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t
   return plot_xy(series, o);
 }
 
+SweepAxis sweep_axis(const Table& sweep, const PlotOptions& base) {
+  SweepAxis a;
+  a.options = base;
+  const std::vector<std::string> keys = sweep.has("key") ? sweep.strings("key") : std::vector<std::string>();
+  if (!keys.empty()) a.varied = keys.front().substr(0, keys.front().find('='));
+  a.over_k_coh = a.varied == "law.k_coh";
+  const std::string unit = sweep.has("value") ? sweep.unit("value") : std::string();
+  if (!a.over_k_coh) {
+    a.numeric = false;
+    if (sweep.has("value"))
+      for (double v : sweep.numbers("value")) a.numeric |= std::isfinite(v);
+    a.columns.k_coh = "value";
+    a.options.x_scale = 1;
+    a.options.x_label = with_unit(a.varied, unit);
+  }
+  const std::vector<double> k =
+      sweep.has(a.columns.k_coh) && a.over_k_coh ? sweep.numbers(a.columns.k_coh) : std::vector<double>();
+  const std::size_t rows = sweep.rows.size();
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (a.over_k_coh) {
+      a.run_labels.push_back(r < k.size() ? k_coh_label(k[r]) : std::string());
+    } else {
+      const std::string value = keys[r].substr(keys[r].find('=') + 1);
+      a.run_labels.push_back(a.varied + " = " + value + (unit.empty() ? "" : " " + unit));
+    }
+  }
+  return a;
+}
+
 std::string k_coh_label(double k_coh) {
   return "k_coh = " + detail::format_number(k_coh, 3) + " N/m";
 }

@@ -143,4 +143,19 @@ Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t
 // Label for a sweep's k_coh value in legends: "k_coh = 3.5·10⁵ N/m".
 std::string k_coh_label(double k_coh);
 
+// What a sweep table's plots are drawn against. The paper's figures are
+// against k_coh; a sweep of another key (polygran's sweep.csv: its `key`
+// column reads key=value, its `value` column the value as a number) against
+// that key's value, labelled with the key and its unit. A text key's values
+// are no axis (numeric false: only the per-run plots, spectra and outflow).
+struct SweepAxis {
+  std::string varied = "law.k_coh";  // the key
+  bool over_k_coh = true;
+  bool numeric = true;               // the values can be an x axis
+  SweepColumns columns;              // columns.k_coh: the x column
+  PlotOptions options;               // x_label and x_scale set for another key
+  std::vector<std::string> run_labels;  // legend label of each row's run
+};
+SweepAxis sweep_axis(const Table& sweep, const PlotOptions& base = {});
+
 }  // namespace polygran::vis

@@ -117,6 +117,46 @@ INSTANTIATE_TEST_SUITE_P(Values, FormatTime,
                                            TimeCase{0.00104, "0.00104 s"}, TimeCase{1.2345678, "1.234568 s"},
                                            TimeCase{12.5, "12.500 s"}, TimeCase{0.00099999999999999829, "0.001 s"}));
 
+// A sweep's plots are against k_coh, or against the key the sweep varied
+// (sweep.csv's key and value columns), and its runs' legends name the value.
+TEST(SweepAxis, IsKcohOrTheVariedKeysValueWithItsUnit) {
+  const Table k_coh = parse_csv(
+      "key,run,value[N/m],status,k_coh_configured[N/m],angle_of_repose_A[deg]\n"
+      "law.k_coh=0,law.k_coh=0,0,finished,0,30\n"
+      "law.k_coh=2e4,law.k_coh=2e4,20000,finished,20000,40\n");
+  const SweepAxis a = sweep_axis(k_coh);
+  EXPECT_TRUE(a.over_k_coh);
+  EXPECT_TRUE(a.numeric);
+  EXPECT_EQ(a.columns.k_coh, "k_coh_configured");
+  EXPECT_TRUE(a.options.x_label.empty());  // the plots' own k_coh label, in 10^5 N/m
+  EXPECT_EQ(a.run_labels, (std::vector<std::string>{k_coh_label(0), k_coh_label(2e4)}));
+
+  const Table dt = parse_csv(
+      "key,run,value[s],status,k_coh_configured[N/m],angle_of_repose_A[deg]\n"
+      "integration.dt=1e-6,integration.dt=1e-6,9.9999999999999995e-07,finished,5000,30\n"
+      "integration.dt=2e-6,integration.dt=2e-6,1.9999999999999999e-06,finished,5000,31\n");
+  const SweepAxis b = sweep_axis(dt);
+  EXPECT_FALSE(b.over_k_coh);
+  EXPECT_TRUE(b.numeric);
+  EXPECT_EQ(b.varied, "integration.dt");
+  EXPECT_EQ(b.columns.k_coh, "value");
+  EXPECT_EQ(b.options.x_scale, 1.0);
+  EXPECT_EQ(b.options.x_label, "integration.dt (s)");
+  EXPECT_EQ(b.run_labels, (std::vector<std::string>{"integration.dt = 1e-6 s", "integration.dt = 2e-6 s"}));
+  // The x values of its points are the key's values, not the runs' one k_coh.
+  const auto series = table_series(dt, b.columns.k_coh, {"angle_of_repose_A"}, {}, PlotSeries::Style::Points);
+  ASSERT_EQ(series.size(), 1u);
+  EXPECT_EQ(series[0].x, (std::vector<double>{1e-6, 2e-6}));
+
+  const Table text = parse_csv(
+      "key,run,value,status,k_coh_configured[N/m],angle_of_repose_A[deg]\n"
+      "law.force_point=crossing_midpoint,a,nan,finished,5000,30\n"
+      "law.force_point=overlap_centroid,b,nan,finished,5000,25\n");
+  const SweepAxis c = sweep_axis(text);
+  EXPECT_FALSE(c.numeric);
+  EXPECT_EQ(c.run_labels[1], "law.force_point = overlap_centroid");
+}
+
 // Captions and legends print k_coh and other values as the paper does:
 // plain digits below 10,000, powers of ten above (and below 0.01).
 struct NumberCase {
