@@ -4,7 +4,7 @@
 #   bench/lammps/side_by_side.sh
 #
 # 1. installs Debian's `lammps` when `lmp` is missing (apt-get, idempotent);
-# 2. builds bench_step (Release) in $BUILD unless it is there, runs it once to
+# 2. builds bench_step (Release) in $BUILD, or brings it up to date, runs it once to
 #    create the cached settled tile ${TMPDIR:-/tmp}/polygran_bench_tile_v4.pgc
 #    if missing, and exports the tile as a LAMMPS body/rounded/polygon data
 #    file (export_pile.cpp, compiled here against libpolygran_sim.a);
@@ -57,11 +57,14 @@ fi
 
 # --- 2. polygran build, settled tile, export ---------------------------------
 BENCH=$BUILD/bench/bench_step
-if [ ! -x "$BENCH" ]; then
-  echo "== building bench_step in $BUILD"
+# Configured once, then brought up to date every time (a no-op when it is):
+# an old bench_step would measure an old library.
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  echo "== configuring $BUILD"
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD" --target bench_step -j2 >/dev/null
 fi
+echo "== building bench_step in $BUILD (if out of date)"
+cmake --build "$BUILD" --target bench_step -j2 >/dev/null
 [ -x "$BENCH" ] || die "no $BENCH"
 if [ ! -f "$CKPT" ]; then
   echo "== settling the tile (one bench_step run, creates $CKPT)"
