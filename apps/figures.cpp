@@ -97,8 +97,8 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   // run's checkpoint (its geometry, the protocol's times). The crater figure
   // of the last frame of a finished run is measured from the run's state, as
   // metrics.json is; that of any other frame from the frame's files, as
-  // `analyze --frame` measures it; before the stopper was removed there are
-  // no heaps to draw. The clogging figure shows the last frame written
+  // `analyze --frame` measures it; before the stopper was removed, or before
+  // any grain left the box, there are no heaps to draw. The clogging figure shows the last frame written
   // before the clog was detected and, after k_coh was set to 0, the first
   // frame half a protocol.clog_time later (the arch giving way). Asked for by
   // name, a figure that cannot be drawn is an error; under "all" it is left out.
@@ -121,9 +121,10 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
         std::string why_not;
         if (!run.crater() || scene != "crater")
           why_not = "the run is a " + scene + ", not a crater";
-        else if (!stopper_removed_by(run, series[index].time))
+        else if (!heaps_exist(run, series[index].time))
           why_not = "frame " + std::to_string(index) + " (t = " + seconds_text(series[index].time) +
-                    ") shows the filling before the stopper was removed: no heaps yet";
+                    ") shows no heaps yet: the filling before the stopper was removed, or before any grain "
+                    "had left the box";
         draw_crater = why_not.empty();
         if (named(r, "crater") && !draw_crater)
           throw UsageError(run_dir.string() + ": cannot render the crater figure: " + why_not);

@@ -20,6 +20,10 @@ int count_above_outlet(Span<Vec2> centres, const CraterGeometry& geometry, doubl
   return n;
 }
 
+double outlet_column_inset(const CraterGeometry& geometry, double diameter) {
+  return std::max(diameter, 0.25 * (geometry.x_outlet_right - geometry.x_outlet_left));
+}
+
 namespace {
 
 void check_series(Span<double> t, Span<double> n, const char* what) {

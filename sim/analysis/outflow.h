@@ -5,8 +5,8 @@
 //   n_below(t): particles whose centre of mass is below the crater floor
 //               (y < y_floor: they have left the box), see count_below_floor;
 //   n_above(t): particles above the outlet (centre at y >= y_floor in the
-//               column over the outlet, inset from its edges), see
-//               count_above_outlet: the material an arch would hold up.
+//               column over the outlet's middle, see outlet_column_inset
+//               and count_above_outlet): the material an arch would hold up.
 // The draining protocol records both at each look (scenes/draining.h).
 //
 // Flow rate: the least-squares line n_below = a + Q t over the steady part of
@@ -37,9 +37,16 @@ namespace polygran::analysis {
 // Centres of mass with y < y_floor.
 int count_below_floor(Span<Vec2> centres, const CraterGeometry& geometry);
 // Centres of mass with y >= y_floor and x_outlet_left + inset < x <
-// x_outlet_right - inset (inset in m; the protocol takes one diameter, so that
-// the foot of a heap resting on the floor beside the outlet does not count).
+// x_outlet_right - inset (inset in m; the protocol takes outlet_column_inset).
 int count_above_outlet(Span<Vec2> centres, const CraterGeometry& geometry, double inset);
+
+// The inset of the column the protocol counts as "above the outlet": its
+// middle half, and at least one diameter in from each edge. The foot of a
+// heap resting beside the outlet, or a cohesive cluster stuck to an edge of
+// an open outlet, reaches over the edge by a grain or two and must not make
+// the outlet look clogged; an arch that blocks the outlet holds material
+// over its middle.
+double outlet_column_inset(const CraterGeometry& geometry, double diameter);
 
 struct RateFit {
   bool valid = false;     // at least 2 samples of distinct times in the window

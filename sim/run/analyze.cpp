@@ -103,19 +103,25 @@ analysis::CraterMeasurements measure_frame_crater(const Run& run, int frame) {
   return measure_snapshot(run, read_frame(run.run_dir(), frame));
 }
 
-bool stopper_removed_by(const Run& run, double t) {
+bool heaps_exist(const Run& run, double t) {
   if (!run.crater()) return false;
   const DrainingProtocol& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
-  // The state at the look that removes the stopper is still the filling's.
-  return p.opening_time() >= 0.0 && t > p.opening_time();
+  if (!(p.opening_time() >= 0.0 && t > p.opening_time())) return false;
+  // The grains below the floor at the protocol's last look at or before t.
+  const std::vector<double>& times = p.series_time();
+  const std::vector<double>& below = p.series_below();
+  const double half_step = 0.5 * run.world().settings().dt;
+  double discharged = 0.0;
+  for (std::size_t k = 0; k < times.size() && times[k] <= t + half_step; ++k) discharged = below[k];
+  return discharged > 0.0;
 }
 
 analysis::MetricList analyze_frame(const Run& run, int frame) {
   require_crater(run);
   const FrameSnapshot s = read_frame(run.run_dir(), frame);
   analysis::CraterMeasurements m = measure_snapshot(run, s);
-  // A frame before the opening shows the filling, not heaps.
-  if (!stopper_removed_by(run, s.time)) analysis::clear_heaps(m);
+  // A frame before the opening (or before any grain left) shows the filling.
+  if (!heaps_exist(run, s.time)) analysis::clear_heaps(m);
   analysis::MetricList metrics = analysis::crater_metrics(m);
   metrics.push_back(analysis::metric("frame", frame, "count"));
   metrics.push_back(analysis::metric("time", s.time, "s"));
@@ -151,7 +157,7 @@ analysis::MetricList analyze_run(const Run& run) {
       return metrics;
     }
     analysis::CraterMeasurements m = measure_run_crater(run);
-    if (!stopper_removed_by(run, w.time())) analysis::clear_heaps(m);
+    if (!heaps_exist(run, w.time())) analysis::clear_heaps(m);
     const analysis::GrainsView grains = analysis::grains_view(w.particles());
     const std::vector<analysis::Pair> end_pairs = analysis::contact_pairs(w.contacts());
     const analysis::PersistenceResult persistence = analysis::persistence(

@@ -29,8 +29,11 @@ analysis::CraterMeasurements measure_run_crater(const Run& run);
 // std::runtime_error if the run is not a crater or the frame cannot be read.
 analysis::CraterMeasurements measure_frame_crater(const Run& run, int frame);
 
-// Whether the stopper had been removed by time t (s): the heaps of the
-// measurements above exist only then (docs/metrics.md).
-bool stopper_removed_by(const Run& run, double t);
+// Whether the crater has heaps at time t (s): the stopper was removed before
+// t (the state at the look that removes it is still the filling's) and some
+// grain had left the box by t (an outlet that clogged at once leaves the
+// filling's outlines). Before, the heap measurements above are cleared
+// (docs/metrics.md).
+bool heaps_exist(const Run& run, double t);
 
 }  // namespace polygran

@@ -34,7 +34,8 @@ DrainingProtocol::DrainingProtocol(const CraterScene& scene, const DrainingCrite
 void DrainingProtocol::count(const World& world, int& below, int& above) const {
   const analysis::Span<Vec2> centres(world.particles().position);
   below = analysis::count_below_floor(centres, scene_.geometry);
-  above = analysis::count_above_outlet(centres, scene_.geometry, scene_.diameter);
+  above = analysis::count_above_outlet(centres, scene_.geometry,
+                                       analysis::outlet_column_inset(scene_.geometry, scene_.diameter));
 }
 
 void DrainingProtocol::finish(DrainOutcome outcome) {

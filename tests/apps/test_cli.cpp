@@ -440,7 +440,21 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
     const std::regex timestep(R"re(timestep="([^"]+)")re");
     for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), timestep); it != std::sregex_iterator(); ++it)
       t_last = (*it)[1];
-    const bool expect_drawn = opened_at[1] != "null" && std::stod(t_last) > std::stod(opened_at[1]);
+    // Grains below the floor at the protocol's last look up to the last frame
+    // (outflow.csv, which analyze wrote: t, below, above).
+    double below_at_last_frame = 0;
+    {
+      std::istringstream csv(read(broken / "outflow.csv"));
+      std::string line;
+      std::getline(csv, line);  // header
+      while (std::getline(csv, line)) {
+        const double t = std::stod(line.substr(0, line.find(',')));
+        if (t > std::stod(t_last) + 1e-9) break;
+        below_at_last_frame = std::stod(line.substr(line.find(',') + 1));
+      }
+    }
+    const bool expect_drawn =
+        opened_at[1] != "null" && std::stod(t_last) > std::stod(opened_at[1]) && below_at_last_frame > 0;
     const Result crater = polygran("render " + quote(broken.string()) + " --what crater");
     if (expect_drawn) {
       EXPECT_EQ(crater.exit_code, 0) << crater.output;
@@ -724,11 +738,11 @@ std::pair<unsigned, unsigned> png_size(const fs::path& png) {
   return {be32(16), be32(20)};
 }
 
-// The tiny crater run to 0.12 s (drained in part) into a scratch folder.
+// The tiny crater run to 0.2 s (draining) into a scratch folder.
 fs::path short_tiny_run(const std::string& name) {
   const fs::path cfg = write_config("tiny_" + name, kTiny);
   const fs::path out = scratch(name);
-  const Result r = polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()) + " --set run.max_time=0.12");
+  const Result r = polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()) + " --set run.max_time=0.2");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
 }

@@ -195,5 +195,21 @@ TEST(OutflowCounts, BelowFloorAndAboveOutletWithTheProtocolsInset) {
   EXPECT_EQ(count_above_outlet(std::vector<Vec2>{Vec2(0.0895, 0.1001), Vec2(0.1105, 0.1)}, g, 0.0), 0);
 }
 
+// The protocol's column is the outlet's middle half, at least a diameter in
+// from each edge: a cluster stuck to an edge of an open outlet (centres a
+// grain or two inside it) is not material over the outlet; grains over its
+// middle are.
+TEST(OutflowCounts, TheProtocolsColumnIsTheMiddleHalfOfTheOutletAndADiameterInAtLeast) {
+  const CraterGeometry g = test::test_crater();  // outlet 0.09..0.11, 20 mm wide
+  EXPECT_DOUBLE_EQ(outlet_column_inset(g, 1e-3), 0.005);  // wide against d: a quarter of it
+  EXPECT_DOUBLE_EQ(outlet_column_inset(g, 8e-3), 8e-3);   // narrow against d: one diameter
+  const double d = 1e-3;
+  const std::vector<Vec2> stuck_to_the_edge{Vec2(0.0915, 0.1005), Vec2(0.0925, 0.1015), Vec2(0.1085, 0.1005)};
+  EXPECT_EQ(count_above_outlet(stuck_to_the_edge, g, outlet_column_inset(g, d)), 0);
+  EXPECT_EQ(count_above_outlet(stuck_to_the_edge, g, d), 3);  // all counted with the old inset of one diameter
+  const std::vector<Vec2> over_the_middle{Vec2(0.1, 0.1005), Vec2(0.097, 0.102)};
+  EXPECT_EQ(count_above_outlet(over_the_middle, g, outlet_column_inset(g, d)), 2);
+}
+
 }  // namespace
 }  // namespace polygran::analysis

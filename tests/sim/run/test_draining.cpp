@@ -185,6 +185,20 @@ TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
   EXPECT_GT(value_of(m, "contact_count").get<double>(), 0.0);
 }
 
+// An outlet that clogs before any grain has left the box leaves the filling's
+// outlines: no heaps (Eq. 0.2 would give the full box some 60-70 deg), and
+// the clog is reported.
+TEST(FrameAnalysis, ACraterThatClogsBeforeAnyGrainLeftHasNoHeaps) {
+  const analysis::MetricList m = metrics_of_finished_run(
+      tiny_crater({"law.k_coh=2e5", "crater.outlet_width=3", "protocol.clog_time=0.03", "output.figures=false"}),
+      "clogged_at_once");
+  ASSERT_FALSE(value_of(m, "stopper_opened_at").is_null());
+  ASSERT_EQ(value_of(m, "discharged"), 0.0);
+  EXPECT_EQ(value_of(m, "clog_detected"), true);
+  for (const char* name : {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_AB", "raggedness_rms_AB"})
+    EXPECT_TRUE(value_of(m, name).is_null()) << name << " = " << value_of(m, name);
+}
+
 // The clock is a sum of steps of dt, which falls off the decimal grid by its
 // rounding (0.8 s of 2e-6 s steps sums to 0.79999999999243): the run still
 // ends on the step nearest run.max_time, with its frames every
