@@ -704,6 +704,7 @@ DrainingCriteria Config::draining() const {
   d.unclog = boolean("protocol.unclog");
   d.unclog_particles = static_cast<int>(integer("protocol.unclog_particles"));
   d.max_time = real("run.max_time");
+  d.end_when_discharged = text("run.scene") == "hopper";
   return d;
 }
 

@@ -73,6 +73,13 @@ void DrainingProtocol::after_step(World& world) {
       finish(DrainOutcome::time_limit);
     return;
   }
+  if (criteria_.end_when_discharged && phase_ != DrainPhase::settling && below == n) {
+    // Everything has left: drained, or unclogged if the flow resumed after
+    // k_coh = 0 (every grain above the outlet at the clog has left since).
+    finish(phase_ == DrainPhase::unclogging ? (flow_resumed_ ? DrainOutcome::unclogged : DrainOutcome::still_clogged)
+                                            : DrainOutcome::drained);
+    return;
+  }
   switch (phase_) {
     case DrainPhase::settling:
       if (rest_for >= criteria_.settle_hold || t >= criteria_.max_settle_time) {

@@ -28,6 +28,11 @@ struct DrainingCriteria {
   bool unclog = false;              // on a clog, set k_coh = 0 and go on (Fig. 8)
   int unclog_particles = 3;         // outflow after k_coh = 0 that counts as flow resumed
   double max_time = 5.0;            // s, limit of the whole run
+  // The run ends once every particle has left through the outlet (a hopper,
+  // whose measurements are the outflow and clogging), without waiting for the
+  // discharged grains to come to rest on the collecting floor. A crater waits:
+  // heap C is measured at rest.
+  bool end_when_discharged = false;
 };
 
 enum class DrainPhase { settling, draining, unclogging, done };

@@ -199,6 +199,25 @@ TEST(FrameAnalysis, ACraterThatClogsBeforeAnyGrainLeftHasNoHeaps) {
     EXPECT_TRUE(value_of(m, name).is_null()) << name << " = " << value_of(m, name);
 }
 
+// A hopper's run ends once every grain has left through the outlet: its
+// measurements are the outflow and clogging, and the discharged grains need
+// not come to rest on the collecting floor first (a crater waits for heap C).
+TEST(Hopper, EndsDrainedOnceEveryGrainHasLeft) {
+  const Config c = parse_config("", "tiny_hopper",
+                                {"run.scene=\"hopper\"", "hopper.outlet_width=6", "hopper.fill_height=6",
+                                 "run.max_time=1.5", "output.figures=false"});
+  const auto dir = std::filesystem::temp_directory_path() / ("polygran_hopper_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  polygran::Run run = polygran::Run::start(c, dir);
+  ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
+  const analysis::MetricList m = analyze_run(run);
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(value_of(m, "discharged"), value_of(m, "particles"));
+  EXPECT_EQ(value_of(m, "drained"), true);
+  EXPECT_EQ(value_of(m, "time_limit_reached"), false);
+  EXPECT_LT(value_of(m, "time").get<double>(), 1.0);
+}
+
 // The clock is a sum of steps of dt, which falls off the decimal grid by its
 // rounding (0.8 s of 2e-6 s steps sums to 0.79999999999243): the run still
 // ends on the step nearest run.max_time, with its frames every
