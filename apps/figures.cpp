@@ -98,10 +98,11 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   // of the last frame of a finished run is measured from the run's state, as
   // metrics.json is; that of any other frame from the frame's files, as
   // `analyze --frame` measures it; before the stopper was removed, or before
-  // any grain left the box, there are no heaps to draw. The clogging figure shows the last frame written
-  // before the clog was detected and, after k_coh was set to 0, the first
-  // frame half a protocol.clog_time later (the arch giving way). Asked for by
-  // name, a figure that cannot be drawn is an error; under "all" it is left out.
+  // any grain left the box, there are no heaps to draw. The clogging figure
+  // shows the last frame written before the clog was detected and, after
+  // k_coh was set to 0, the first frame half a protocol.clog_time later (the
+  // arch giving way). Asked for by name, a figure that cannot be drawn is an
+  // error; under "all" it is left out.
   std::optional<Run> opened;
   bool draw_crater = false, draw_clogging = false, crater_from_state = false;
   int clogged_frame = -1, released_frame = -1;

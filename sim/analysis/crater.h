@@ -97,10 +97,11 @@ MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* 
                           const OutflowMeasurements* outflow = nullptr);
 
 // The heaps (slopes A and B, heap C, their spectra) exist once the stopper
-// is removed: before, the outlines are the flat top of the filling, to which
-// Eq. 0.2 gives some 67 deg. Resets them to "not measured" in `m` (a state
-// before the opening), so that their metrics are null and spectrum.csv has
-// no modes; the outlines (profile.csv) and the contact statistics stay.
+// is removed and grains have left the box (run/analyze.h, heaps_exist):
+// before, the outlines are the flat top of the filling, to which Eq. 0.2
+// gives some 67 deg. Resets them to "not measured" in `m` (a state without
+// heaps), so that their metrics are null and spectrum.csv has no modes; the
+// outlines (profile.csv) and the contact statistics stay.
 void clear_heaps(CraterMeasurements& m);
 
 // CSV tables.

@@ -62,6 +62,25 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
+// `polygran run cfg --out out [extra...]` started in the background, its
+// stdout to `stdout_file` (stderr discarded); -1 if it could not be started.
+pid_t spawn_run(const fs::path& cfg, const fs::path& out, const fs::path& stdout_file = "/dev/null",
+                const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {POLYGRAN_EXE, "run", cfg.string(), "--out", out.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, argv.data(), environ) != 0) pid = -1;
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
 // A tiny crater that drains in a few seconds of wall time.
 const char* kTiny = R"([run]
 scene = "crater"
@@ -333,15 +352,8 @@ TEST(Cli, CtrlCWhileAFinishedRunIsDrawnExits130AndResumeFinishesIt) {
   if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
   const fs::path cfg = write_config("tiny_ctrl_c", kTiny);
   const fs::path out = scratch("ctrl_c"), log = scratch("ctrl_c.log");
-  pid_t pid;
-  const std::string out_arg = out.string(), cfg_arg = cfg.string(), log_arg = log.string();
-  const char* argv[] = {POLYGRAN_EXE, "run", cfg_arg.c_str(), "--out", out_arg.c_str(), "--set", "output.figures=true",
-                        nullptr};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_arg.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  ASSERT_EQ(posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, const_cast<char**>(argv), environ), 0);
+  const pid_t pid = spawn_run(cfg, out, log, {"--set", "output.figures=true"});
+  ASSERT_GT(pid, 0);
   // stdout is unbuffered: the line is in the log as soon as it is printed.
   bool finished = false;
   for (int k = 0; k < 60000 && !finished; ++k) {
@@ -378,15 +390,8 @@ TEST(Cli, CtrlCWhileAFinishedRunIsDrawnExits130AndResumeFinishesIt) {
 TEST(Cli, TwoSigintsAtOnceAsTimeoutSendsThemStopTheRunWithItsCheckpoint) {
   const fs::path cfg = write_config("tiny_two_sigints", kTiny);
   const fs::path out = scratch("two_sigints");
-  pid_t pid;
-  const std::string out_arg = out.string(), cfg_arg = cfg.string();
-  const char* argv[] = {POLYGRAN_EXE, "run", cfg_arg.c_str(), "--out", out_arg.c_str(), nullptr};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  ASSERT_EQ(posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, const_cast<char**>(argv), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = spawn_run(cfg, out);
+  ASSERT_GT(pid, 0);
   for (int k = 0; k < 600 && !fs::exists(out / "frames" / "particles_000002.vtp"); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(pid, SIGINT);
@@ -406,14 +411,8 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(straight.string())).exit_code, 0);
 
   // Start the same run, stop it with SIGTERM once a few frames exist.
-  pid_t pid;
-  const std::string out_arg = broken.string(), cfg_arg = cfg.string();
-  const char* argv[] = {POLYGRAN_EXE, "run", cfg_arg.c_str(), "--out", out_arg.c_str(), nullptr};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  ASSERT_EQ(posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, const_cast<char**>(argv), environ), 0);
+  const pid_t pid = spawn_run(cfg, broken);
+  ASSERT_GT(pid, 0);
   for (int k = 0; k < 600 && !fs::exists(broken / "frames" / "particles_000004.vtp"); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(pid, SIGTERM);
