@@ -134,14 +134,10 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
         const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
         if (p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining) {
           draw_clogging = true;
-          clogged_frame = 0;
-          for (int k = 0; k < count; ++k)
-            // (The frame at the detecting step is written after k_coh = 0.)
-            if (series[k].time < p.clog_detected_time()) clogged_frame = k;
-          const double released_at = p.clog_detected_time() + 0.5 * run.config().real("protocol.clog_time");
-          released_frame = count - 1;
-          for (int k = count - 1; k > clogged_frame; --k)
-            if (series[k].time >= released_at) released_frame = k;
+          const vis::ClogPanels panels =
+              vis::clogging_panels(series, p.clog_detected_time(), run.config().real("protocol.clog_time"));
+          clogged_frame = panels.clogged;
+          released_frame = panels.released;
         }
       }
       if (named(r, "clogging") && !draw_clogging)

@@ -72,6 +72,44 @@ TEST(RunFolder, LoadsAFrameWithItsFieldData) {
   EXPECT_NO_THROW(render_layers(last, FigureOptions{}));
 }
 
+// The clogging figure's panels: the last frame before the clog was detected
+// and the first at least half a clog_time after it (the run's end if sooner).
+struct ClogPanelCase {
+  const char* name;
+  int frames;            // at t = 0, 0.01, ... s
+  double detected;       // s
+  double clog_time;      // s
+  int clogged, released; // expected indices
+};
+
+class ClogPanelChoice : public ::testing::TestWithParam<ClogPanelCase> {};
+
+TEST_P(ClogPanelChoice, LastFrameBeforeTheClogAndFirstHalfAClogTimeAfter) {
+  const ClogPanelCase& c = GetParam();
+  std::vector<SeriesEntry> series(static_cast<std::size_t>(c.frames));
+  for (int k = 0; k < c.frames; ++k) {
+    series[static_cast<std::size_t>(k)].time = 0.01 * k;
+    series[static_cast<std::size_t>(k)].frame = k;
+  }
+  const ClogPanels p = clogging_panels(series, c.detected, c.clog_time);
+  EXPECT_EQ(p.clogged, c.clogged);
+  EXPECT_EQ(p.released, c.released);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ClogPanelChoice,
+    ::testing::Values(
+        ClogPanelCase{"BetweenFrames", 51, 0.2347, 0.05, 23, 26},
+        // The frame of the detecting step is written after k_coh = 0: not a clogged one.
+        ClogPanelCase{"OnAFrame", 51, 0.24, 0.05, 23, 27},
+        ClogPanelCase{"RunEndedBeforeTheRelease", 26, 0.2347, 0.05, 23, 25},
+        ClogPanelCase{"DetectedAtTheLastFrame", 25, 0.24, 0.05, 23, 24}),
+    [](const ::testing::TestParamInfo<ClogPanelCase>& i) { return std::string(i.param.name); });
+
+TEST(ClogPanelChoice, AnEmptySeriesIsAnError) {
+  EXPECT_THROW(clogging_panels({}, 0.1, 0.05), std::invalid_argument);
+}
+
 TEST(Animation, WritesOneFramePerEntryOfEqualSize) {
   const fs::path run = falling_run("anim");
   const fs::path out = run / "figures" / "anim";
