@@ -192,7 +192,7 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   if (wants(r, "animation")) {
     vis::AnimationOptions a;
     a.figure = options;
-    a.figure.width = std::min(r.width, 960);
+    a.figure.width = r.animation_width;
     fs::create_directories(out);
     const auto frames = vis::render_animation(run_dir, out / "frames", a);
     written.insert(written.end(), frames.begin(), frames.end());

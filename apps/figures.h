@@ -8,17 +8,17 @@
 
 namespace polygran::app {
 
-// Figure kinds: layers, crater, speed, contacts, kinetic_energy,
-// force_chains, clogging, outflow, animation ("all": every kind that
-// applies; "animation" only when asked).
-// Plots are drawn this wide (4:3) unless a width is asked for.
-inline constexpr int kPlotWidth = 1200;  // px
+// Plots are drawn this wide (4:3), and the frames of an animation this wide
+// (many frames, an mp4 of moderate size), unless a width is asked for.
+inline constexpr int kPlotWidth = 1200;      // px
+inline constexpr int kAnimationWidth = 960;  // px
 
 struct FigureRequest {
   std::vector<std::string> what = {"all"};
   int frame = -1;       // series.pvd entry; negative counts from the end
   int width = 1600;     // px, of the scenes
   int plot_width = kPlotWidth;  // px, of the plots (outflow)
+  int animation_width = kAnimationWidth;  // px, of the animation's frames
 };
 
 // Renders into run_dir/figures/ and returns the files written. Throws
@@ -33,6 +33,9 @@ std::vector<std::filesystem::path> render_run_figures(const std::filesystem::pat
 std::vector<std::filesystem::path> render_sweep_figures(const std::filesystem::path& sweep_dir,
                                                         int width = kPlotWidth);
 
+// Figure kinds: layers, crater, speed, contacts, kinetic_energy,
+// force_chains, clogging, outflow, animation ("all": every kind that
+// applies; "animation" only when asked).
 const std::vector<std::string>& figure_kinds();
 
 }  // namespace polygran::app

@@ -18,6 +18,7 @@
 #include "io/interrupt.h"
 #ifdef POLYGRAN_WITH_VIS
 #include "figures.h"
+#include "vis/plots.h"
 #endif
 #include "run/analyze.h"
 #include "run/config.h"
@@ -175,8 +176,8 @@ int main(int argc, char** argv) {
                      "the last frame before the clog and one half a protocol.clog_time after k_coh was set to 0; "
                      "outflow and animation cover the whole run");
   CLI::Option* render_width =
-      render->add_option("--width", request.width, "Image width in pixels (scenes 1600, plots 1200 by default)")
-          ->check(CLI::Range(128, 16384));
+      render->add_option("--width", request.width, "Image width in pixels (scenes 1600, plots 1200, the frames of an animation 960 by default)")
+          ->check(CLI::Range(vis::kMinPlotWidth, 16384));
 #endif
 
   bool markdown = false;
@@ -278,7 +279,7 @@ int main(int argc, char** argv) {
           std::cerr << "\n";
           return kUsage;
         }
-        if (render_width->count() > 0) request.plot_width = request.width;
+        if (render_width->count() > 0) request.plot_width = request.animation_width = request.width;
         files = app::render_run_figures(dir, request);
       }
       for (const fs::path& f : files) std::cout << f.string() << "\n";

@@ -46,9 +46,20 @@ std::vector<fs::path> render_animation(const fs::path& run_dir, const fs::path& 
   const std::vector<SeriesEntry> entries = read_series(run_dir);
   const int n = static_cast<int>(entries.size());
   if (n == 0) throw std::runtime_error(run_dir.string() + "/series.pvd lists no frame");
-  const int first = std::clamp(o.first < 0 ? n + o.first : o.first, 0, n - 1);
-  const int last = std::clamp(o.last < 0 ? n + o.last : o.last, 0, n - 1);
-  const int every = std::max(1, o.every);
+  auto entry = [&](int k, const char* name) {
+    const int e = k < 0 ? n + k : k;
+    if (e < 0 || e >= n)
+      throw std::invalid_argument("render_animation: AnimationOptions::" + std::string(name) + " = " +
+                                  std::to_string(k) + ", but " + run_dir.string() + "/series.pvd lists " +
+                                  std::to_string(n) + " frames; expected -" + std::to_string(n) + " .. " +
+                                  std::to_string(n - 1));
+    return e;
+  };
+  const int first = entry(o.first, "first"), last = entry(o.last, "last");
+  if (o.every < 1)
+    throw std::invalid_argument("render_animation: AnimationOptions::every = " + std::to_string(o.every) +
+                                "; expected at least 1");
+  const int every = o.every;
   std::vector<int> picked;
   for (int i = first; i <= last; i += every) picked.push_back(i);
   if (picked.empty()) return {};

@@ -56,6 +56,9 @@ void save_png(const Figure& figure, const std::filesystem::path& png);
 
 enum class Edges { Auto, On, Off };
 
+// The narrowest scene figure (px): room for a caption line and a scale bar.
+inline constexpr int kMinFigureWidth = 64;
+
 // Options of the scene figures (render_* in vis/scenes.h). Defaults give a
 // print-ready figure; every size is in pixels unless named otherwise.
 struct FigureOptions {

@@ -313,7 +313,10 @@ vtkSmartPointer<vtkActor> make_flat_actor(vtkPolyData* data, const std::vector<R
 
 SceneFigure::SceneFigure(const FigureOptions& options, const Layout& layout) {
   if (layout.worlds.empty()) throw std::invalid_argument("SceneFigure: no scene");
-  const int W = std::max(64, options.width);
+  if (options.width < kMinFigureWidth)
+    throw std::invalid_argument("FigureOptions::width = " + std::to_string(options.width) + " px; expected at least " +
+                                std::to_string(kMinFigureWidth));
+  const int W = options.width;
   font_ = font_pixels(options.font_pt, options.print_width_cm, W);
   margin_ = std::max(4, static_cast<int>(std::lround(0.6 * font_)));
   title_height_ = layout.titles ? static_cast<int>(std::lround(1.6 * font_)) : 0;

@@ -13,10 +13,9 @@
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkXMLDataElement.h>
-#include <vtkXMLUtilities.h>
 
-#include "io/frame_reader.h"
+#include "analysis/frame_reader.h"
+#include "io/vtk_series.h"
 
 namespace fs = std::filesystem;
 
@@ -47,38 +46,21 @@ double field_value(vtkPolyData* data, const char* name) {
 
 std::vector<SeriesEntry> read_series(const fs::path& run_dir) {
   const fs::path pvd = run_dir / "series.pvd";
-  if (!fs::exists(pvd)) throw std::runtime_error("no series.pvd in " + run_dir.string());
-  vtkXMLDataElement* root = vtkXMLUtilities::ReadElementFromFile(pvd.string().c_str());
-  if (root == nullptr) throw std::runtime_error("cannot parse " + pvd.string());
-  vtkSmartPointer<vtkXMLDataElement> owner;
-  owner.TakeReference(root);
-  vtkXMLDataElement* collection = root->FindNestedElementWithName("Collection");
-  if (root->GetName() == nullptr || std::string(root->GetName()) != "VTKFile" ||
-      collection == nullptr)
-    throw std::runtime_error(pvd.string() + " is not a VTK collection file");
-
-  // Group the DataSet elements by timestep; part 0/1/2 = particles/contacts/walls.
+  // Group the DataSet entries by timestep; part 0/1/2 = particles/contacts/walls
+  // (docs/output-format.md).
   std::map<double, SeriesEntry> by_time;
-  for (int i = 0; i < collection->GetNumberOfNestedElements(); ++i) {
-    vtkXMLDataElement* ds = collection->GetNestedElement(i);
-    if (ds->GetName() == nullptr || std::string(ds->GetName()) != "DataSet") continue;
-    const char* file = ds->GetAttribute("file");
-    if (file == nullptr) continue;
-    double t = 0;
-    ds->GetScalarAttribute("timestep", t);
-    int part = 0;
-    ds->GetScalarAttribute("part", part);
-    SeriesEntry& e = by_time[t];
-    e.time = t;
-    fs::path p = fs::path(file).is_absolute() ? fs::path(file) : run_dir / file;
-    const std::string name = p.filename().string();
-    // The part number decides; the file name is the fallback if part is absent.
-    if (part == 1 || (ds->GetAttribute("part") == nullptr && name.rfind("contacts", 0) == 0))
-      e.contacts = p;
-    else if (part == 2 || (ds->GetAttribute("part") == nullptr && name.rfind("walls", 0) == 0))
-      e.walls = p;
-    else
-      e.particles = p;
+  for (const PvdEntry& d : read_pvd(pvd)) {
+    SeriesEntry& e = by_time[d.timestep];
+    e.time = d.timestep;
+    const fs::path file = fs::path(d.file).is_absolute() ? fs::path(d.file) : run_dir / d.file;
+    switch (d.part) {
+      case 0: e.particles = file; break;
+      case 1: e.contacts = file; break;
+      case 2: e.walls = file; break;
+      default:
+        throw std::runtime_error("'" + pvd.string() + "': DataSet '" + d.file + "' has part " +
+                                 std::to_string(d.part) + ", expected 0 (particles), 1 (contacts) or 2 (walls)");
+    }
   }
   std::vector<SeriesEntry> out;
   out.reserve(by_time.size());

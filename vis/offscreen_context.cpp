@@ -218,6 +218,7 @@ OffscreenCanvas::~OffscreenCanvas() {
     d.make_current();
     d.window->Finalize();  // releases VTK's GL resources while the context lives
   } catch (...) {
+    // A destructor must not throw; the context is released below either way.
   }
   d.window->RemoveAllObservers();
   d.window = nullptr;

@@ -4,14 +4,17 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 #include <vtkLookupTable.h>
 
 namespace polygran::vis {
 
 Rgb Rgb::hex(const char* code) {
-  if (code == nullptr || code[0] != '#' || std::char_traits<char>::length(code) != 7)
-    throw std::invalid_argument("colour must be #RRGGBB");
+  const std::string text = code == nullptr ? "(null)" : code;
+  const bool hex_digits = text.size() == 7 && text[0] == '#' &&
+                          text.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos;
+  if (!hex_digits) throw std::invalid_argument("Rgb::hex: colour '" + text + "'; expected #RRGGBB (hexadecimal)");
   const long v = std::strtol(code + 1, nullptr, 16);
   return {((v >> 16) & 0xFF) / 255.0, ((v >> 8) & 0xFF) / 255.0, (v & 0xFF) / 255.0};
 }

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -275,7 +274,11 @@ std::pair<double, double> axis_range(double lo, double hi, bool log,
 }
 
 Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
-  const int W = std::max(200, o.width), H = std::max(150, o.height);
+  if (o.width < kMinPlotWidth || o.height < kMinPlotHeight)
+    throw std::invalid_argument("PlotOptions: " + std::to_string(o.width) + " x " + std::to_string(o.height) +
+                                " px; expected at least " + std::to_string(kMinPlotWidth) + " x " +
+                                std::to_string(kMinPlotHeight));
+  const int W = o.width, H = o.height;
   const int font = font_pixels(o.font_pt, o.print_width_cm, W);
   const int tick_font = static_cast<int>(std::lround(0.85 * font));
 
@@ -362,9 +365,9 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     chart->SetLayoutStrategy(vtkChart::AXES_TO_RECT);
     chart->SetSize(vtkRectf(static_cast<float>(left), static_cast<float>(bottom),
                             static_cast<float>(W - left - right), static_cast<float>(H - bottom - top)));
-    auto setup_axis = [&](vtkAxis* axis, const std::string& title, std::pair<double, double> r,
+    // The axis titles are drawn by us below: VTK places them over wide tick labels.
+    auto setup_axis = [&](vtkAxis* axis, std::pair<double, double> r,
                           const std::vector<std::pair<double, std::string>>& ticks) {
-      (void)title;  // drawn by us below: VTK places it over wide tick labels
       axis->SetTitle("");
       axis->SetTitleVisible(false);
       detail::style_text(axis->GetLabelProperties(), tick_font, palette::text);
@@ -385,8 +388,8 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       }
       axis->SetCustomTickPositions(positions, labels);
     };
-    setup_axis(chart->GetAxis(vtkAxis::BOTTOM), o.x_label, xr, xticks);
-    setup_axis(chart->GetAxis(vtkAxis::LEFT), o.y_label, yr, yticks);
+    setup_axis(chart->GetAxis(vtkAxis::BOTTOM), xr, xticks);
+    setup_axis(chart->GetAxis(vtkAxis::LEFT), yr, yticks);
 
     int plotted = 0;
     for (std::size_t k = 0; k < prepared.size(); ++k) {

@@ -46,9 +46,13 @@ struct PlotSeries {
   Style style = Style::Points;
 };
 
+// The smallest plot (px): room for the axes' labels and ticks.
+inline constexpr int kMinPlotWidth = 200;
+inline constexpr int kMinPlotHeight = 150;
+
 struct PlotOptions {
-  int width = 1200;  // px
-  int height = 900;  // px
+  int width = 1200;  // px, at least kMinPlotWidth
+  int height = 900;  // px, at least kMinPlotHeight
   int multisamples = 8;
   // Text is font_pt points tall when printed print_width_cm wide.
   double font_pt = 8;

@@ -79,9 +79,17 @@ void grow(Rect& r, bool& any, const double b[6]) {
   r.ymax = std::max(r.ymax, b[3]);
 }
 
+// The particle diameter the outlines are drawn to scale with; without
+// particles (walls alone) a hundredth of the view, which only sizes lines:
+// the scale bar is then left out (has_diameter), as there is no d to show.
 double diameter_for(const FrameData& frame, const Rect& view) {
   const double d = mean_diameter(frame);
   return std::isfinite(d) && d > 0 ? d : 0.01 * std::max(view.width(), view.height());
+}
+
+bool has_diameter(const FrameData& frame) {
+  const double d = mean_diameter(frame);
+  return std::isfinite(d) && d > 0;
 }
 
 Rect resolve_view(const FrameData& frame, const FigureOptions& o) {
@@ -308,8 +316,12 @@ std::vector<double> particle_values(const FrameData& frame, const std::string& a
   vtkDataArray* a = cell_array(p, array.c_str());
   if (a == nullptr && array == "speed") a = cell_array(p, "velocity");
   if (a == nullptr) return out;
-  const vtkIdType n = std::min(a->GetNumberOfTuples(), p->GetNumberOfCells());
-  out.resize(static_cast<std::size_t>(p->GetNumberOfCells()), kNaN);
+  if (a->GetNumberOfTuples() != p->GetNumberOfCells())
+    throw std::invalid_argument("particle array '" + std::string(a->GetName() ? a->GetName() : array) + "' has " +
+                                std::to_string(a->GetNumberOfTuples()) + " values for " +
+                                std::to_string(p->GetNumberOfCells()) + " particles; expected one per particle");
+  const vtkIdType n = p->GetNumberOfCells();
+  out.resize(static_cast<std::size_t>(n), kNaN);
   const int comps = a->GetNumberOfComponents();
   for (vtkIdType c = 0; c < n; ++c) {
     if (comps == 1) {
@@ -329,7 +341,7 @@ Figure render_layers(const FrameData& frame, const FigureOptions& o) {
   SceneFigure fig(o, single_layout(view, o, false, caption_for(frame, o, "shaded by filling layer")));
   add_walls(fig, 0, frame, o);
   add_particles(fig, 0, frame.particles, colors_by_layer(frame.particles, o), o, d, palette::text);
-  if (o.scale_bar) fig.add_scale_bar(d);
+  if (o.scale_bar && has_diameter(frame)) fig.add_scale_bar(d);
   return fig.finish();
 }
 
@@ -401,7 +413,7 @@ Figure render_field(const FrameData& frame, const std::string& array, const Figu
   if (o.colorbar)
     fig.add_colorbar(lut, lo, hi, log_scale, discrete,
                      o.colorbar_title.empty() ? info.title : o.colorbar_title);
-  if (o.scale_bar) fig.add_scale_bar(d);
+  if (o.scale_bar && has_diameter(frame)) fig.add_scale_bar(d);
   return fig.finish();
 }
 
@@ -494,7 +506,7 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
     ribbons->SetPolys(polys);
     fig.scene(0)->AddActor(detail::make_flat_actor(ribbons, nullptr, palette::text));
   }
-  if (o.scale_bar) fig.add_scale_bar(d);
+  if (o.scale_bar && has_diameter(frame)) fig.add_scale_bar(d);
   return fig.finish();
 }
 
@@ -530,7 +542,7 @@ Figure render_clogging(const FrameData& clogged, const FrameData& released, cons
     titles.push_back(title);
   }
   fig.add_titles(titles);
-  if (o.scale_bar) fig.add_scale_bar(d);
+  if (o.scale_bar && has_diameter(clogged)) fig.add_scale_bar(d);
   return fig.finish();
 }
 
@@ -629,7 +641,7 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
     fig.add_text(l.text, p[0], p[1], static_cast<int>(1.5 * fig.font()), palette::black, 1, 1, true);
   }
 
-  if (o.scale_bar) fig.add_scale_bar(d);
+  if (o.scale_bar && has_diameter(frame)) fig.add_scale_bar(d);
   return fig.finish();
 }
 

@@ -14,7 +14,6 @@
 // A, B, C and over A+B+C together (Fig. 9: "averaged over regions A, B and C").
 #pragma once
 
-#include <array>
 #include <vector>
 
 #include "analysis/histogram.h"

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
+#include <string>
 
 namespace polygran::analysis {
 
@@ -126,8 +128,8 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
   m.slope_B = measure_slope(m.profile_B, WallSide::right, so);
   m.heap_C = measure_heap(m.profile_C, so);
 
-  m.spectrum_A = slope_spectrum(m.profile_A, WallSide::left, m.slope_A, options.hann_window);
-  m.spectrum_B = slope_spectrum(m.profile_B, WallSide::right, m.slope_B, options.hann_window);
+  m.spectrum_A = slope_spectrum(m.profile_A, WallSide::left, m.slope_A, options.hann_window, options.slope_reference);
+  m.spectrum_B = slope_spectrum(m.profile_B, WallSide::right, m.slope_B, options.hann_window, options.slope_reference);
   m.spectrum_AB = average_spectra(m.spectrum_A, m.spectrum_B);
 
   std::vector<unsigned char> in_abc(m.labels.size());
@@ -144,7 +146,15 @@ CraterMeasurements measure_crater(const GrainsView& grains, Span<ContactSample> 
 OutflowMeasurements measure_outflow(const OutflowSeries& series, const ClogCriteria& criteria,
                                     double lo_fraction, double hi_fraction, double regime_end) {
   OutflowMeasurements o;
-  o.stop = detect_flow_stop(series.t, series.below, series.above, criteria);
+  // The flow under the configured law ends at regime_end: stops are looked
+  // for before it, so that a clog the protocol met (and answered by k_coh =
+  // 0) is not hidden by the flow that k_coh = 0 started.
+  std::size_t in_regime = series.t.size();
+  while (in_regime > 0 && series.t[in_regime - 1] > regime_end) --in_regime;
+  const Span<double> above =
+      series.above.empty() ? Span<double>() : Span<double>(series.above.data(), in_regime);
+  o.stop = detect_flow_stop(Span<double>(series.t.data(), in_regime), Span<double>(series.below.data(), in_regime),
+                            above, criteria);
   // The steady flow is the discharge up to its first stop: after a clog that
   // broke (an arch that gave way) the flow is another regime, and a window
   // across the stop would fit a line through the plateau; so is the flow
@@ -247,19 +257,36 @@ MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* 
     add("next_nearest_pairs_C", static_cast<double>(p.next_nearest_C.pairs), "count");
   }
   if (outflow) {
-    const OutflowMeasurements& o = *outflow;
-    add("outflow_rate", o.rate.rate, "particles/s");
-    add("outflow_fit_r_squared", o.rate.r_squared, "1");
-    add("outflow_fit_t_begin", o.rate.t_begin, "s");
-    add("outflow_fit_t_end", o.rate.t_end, "s");
-    l.push_back(flag_metric("flow_stopped", o.stop.stopped));
-    l.push_back(flag_metric("clogged", o.stop.clogged));
-    l.push_back(flag_metric("flow_resumed", o.stop.resumed));
-    add("flow_stop_time", o.stop.t_stop, "s");
-    add("count_below_at_stop", o.stop.count_at_stop, "count");
-    add("count_above_outlet_at_stop", o.stop.above_at_stop, "count");
+    const MetricList o = outflow_metrics(*outflow);
+    l.insert(l.end(), o.begin(), o.end());
   }
   return l;
+}
+
+MetricList outflow_metrics(const OutflowMeasurements& o) {
+  MetricList l;
+  l.push_back(metric("outflow_rate", o.rate.rate, "particles/s"));
+  l.push_back(metric("outflow_fit_r_squared", o.rate.r_squared, "1"));
+  l.push_back(metric("outflow_fit_t_begin", o.rate.t_begin, "s"));
+  l.push_back(metric("outflow_fit_t_end", o.rate.t_end, "s"));
+  l.push_back(flag_metric("flow_stopped", o.stop.stopped));
+  l.push_back(flag_metric("clogged", o.stop.clogged));
+  l.push_back(flag_metric("flow_resumed", o.stop.resumed));
+  l.push_back(metric("flow_stop_time", o.stop.t_stop, "s"));
+  l.push_back(metric("count_below_at_stop", o.stop.count_at_stop, "count"));
+  l.push_back(metric("count_above_outlet_at_stop", o.stop.above_at_stop, "count"));
+  return l;
+}
+
+void null_state_metrics(MetricList& metrics) {
+  static const std::set<std::string> kept = [] {
+    std::set<std::string> k = {"particle_diameter", "bin_width_A", "bin_width_B", "bin_width_C",
+                               "floor_threshold"};
+    for (const Metric& m : outflow_metrics(OutflowMeasurements())) k.insert(m.name);
+    return k;
+  }();
+  for (Metric& m : metrics)
+    if (!kept.count(m.name)) m.value = nullptr;
 }
 
 std::vector<CsvColumn> profile_table(const CraterMeasurements& m) {

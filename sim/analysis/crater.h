@@ -49,6 +49,7 @@ struct CraterAnalysisOptions {
   // regions.
   bool contacts_complete = false;
   bool hann_window = false;       // raggedness spectrum window
+  SlopeReference slope_reference = SlopeReference::equal_area;  // the raggedness residual's line
   int histogram_bins = 40;        // contact length / overlap area histograms
   bool wall_contacts_in_length_statistics = false;
   bool wall_contacts_in_coordination = true;
@@ -83,9 +84,10 @@ struct OutflowMeasurements {
   FlowStop stop;
 };
 
-// The rate is fitted over the discharge up to its first stop and up to
+// The flow stop is looked for, and the rate fitted, over the samples up to
 // `regime_end` (s): the time the law changed (k_coh set to 0 on a clog the
-// protocol detected), after which the flow is another regime.
+// protocol detected), after which the flow is another regime. The rate is
+// fitted up to the first stop too.
 OutflowMeasurements measure_outflow(const OutflowSeries& series,
                                     const ClogCriteria& criteria = ClogCriteria(),
                                     double lo_fraction = 0.2, double hi_fraction = 0.8,
@@ -95,6 +97,16 @@ OutflowMeasurements measure_outflow(const OutflowSeries& series,
 // The persistence and outflow metrics are added when given.
 MetricList crater_metrics(const CraterMeasurements& m, const PersistenceResult* persistence = nullptr,
                           const OutflowMeasurements* outflow = nullptr);
+// The outflow's metrics, as crater_metrics adds them.
+MetricList outflow_metrics(const OutflowMeasurements& outflow);
+
+// Sets to null every metric of crater_metrics that describes the measured
+// state (regions, heaps, raggedness, contacts, persistence), keeping the
+// analysis settings (particle_diameter, bin widths, floor_threshold) and the
+// outflow's metrics: for a state reached under another law than the run was
+// configured with (k_coh set to 0 by the protocol's unclogging test), whose
+// heaps and contacts are not those of the configured k_coh.
+void null_state_metrics(MetricList& metrics);
 
 // The heaps (slopes A and B, heap C, their spectra) exist once the stopper
 // is removed and grains have left the box (run/analyze.h, heaps_exist):

@@ -67,7 +67,8 @@ RateFit steady_outflow_rate(Span<double> t, Span<double> n, double lo_fraction,
                             double hi_fraction) {
   check_series(t, n, "steady_outflow_rate");
   if (!(lo_fraction < hi_fraction))
-    throw std::invalid_argument("steady_outflow_rate: need lo_fraction < hi_fraction");
+    throw std::invalid_argument("steady_outflow_rate: lo_fraction " + std::to_string(lo_fraction) +
+                                ", hi_fraction " + std::to_string(hi_fraction) + "; expected lo_fraction < hi_fraction");
   RateFit none;
   if (t.empty()) return none;
   const double n0 = n[0];

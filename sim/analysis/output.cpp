@@ -1,16 +1,11 @@
 #include "analysis/output.h"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
+
+#include "io/atomic_file.h"
 
 namespace polygran::analysis {
 
@@ -39,31 +34,8 @@ nlohmann::json metrics_json(const MetricList& metrics) {
   return j;
 }
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  static std::atomic<unsigned long> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
-                          std::to_string(counter.fetch_add(1));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open '" + tmp + "' for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write '" + tmp + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
-  }
-}
-
 void write_json(const std::string& path, const nlohmann::json& json) {
-  write_file_atomic(path, json.dump(2) + "\n");
+  write_file_atomically(path, json.dump(2) + "\n");
 }
 
 void write_metrics_json(const std::string& path, const MetricList& metrics) {
@@ -96,7 +68,7 @@ std::string csv_text(const std::vector<CsvColumn>& columns) {
 }
 
 void write_csv(const std::string& path, const std::vector<CsvColumn>& columns) {
-  write_file_atomic(path, csv_text(columns));
+  write_file_atomically(path, csv_text(columns));
 }
 
 void write_time_series_csv(const std::string& path, Span<double> t,

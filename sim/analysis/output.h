@@ -38,8 +38,8 @@ Metric flag_metric(const std::string& name, bool value);
 
 nlohmann::json metrics_json(const MetricList& metrics);
 
-// Throws std::runtime_error (naming the path) if the file cannot be written.
-void write_file_atomic(const std::string& path, const std::string& content);
+// Written atomically (io/atomic_file.h); throw std::runtime_error naming the
+// file if it cannot be written.
 void write_json(const std::string& path, const nlohmann::json& json);
 void write_metrics_json(const std::string& path, const MetricList& metrics);
 

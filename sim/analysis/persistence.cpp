@@ -1,7 +1,6 @@
 #include "analysis/persistence.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace polygran::analysis {
 
@@ -116,7 +117,10 @@ HeightProfile height_profile(const GrainsView& grains, Span<unsigned char> inclu
 }
 
 bool fit_line(Span<double> x, Span<double> y, double& a, double& b) {
-  const std::size_t n = std::min(x.size(), y.size());
+  if (x.size() != y.size())
+    throw std::invalid_argument("fit_line: " + std::to_string(x.size()) + " x values and " +
+                                std::to_string(y.size()) + " y values; expected one y per x");
+  const std::size_t n = x.size();
   if (n < 2) return false;
   double mx = 0.0, my = 0.0;
   for (std::size_t k = 0; k < n; ++k) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <stdexcept>
 
 #include <unsupported/Eigen/FFT>
 
@@ -16,17 +15,26 @@ double PowerSpectrum::roughness_mean_square() const {
 }
 
 std::vector<double> slope_residual(const HeightProfile& profile, WallSide wall,
-                                   const SlopeMeasurement& slope) {
+                                   const SlopeMeasurement& slope, SlopeReference reference) {
   std::vector<double> r;
   if (!slope.valid) return r;
   const int n = slope.last_bin - slope.first_bin;
-  r.reserve(n);
+  std::vector<double> s(n), h(n);
   // From the wall to the toe.
   for (int step = 0; step < n; ++step) {
     const int k = wall == WallSide::left ? slope.first_bin + step : slope.last_bin - 1 - step;
-    const double s = std::abs(slope.x_toe - profile.bin_centre(k));
-    r.push_back(profile.height(k) - slope.tan_phi * s);
+    s[step] = std::abs(slope.x_toe - profile.bin_centre(k));
+    h[step] = profile.height(k);
   }
+  // The equal-area line through the toe, or the fitted one (a single bin is
+  // its own line).
+  double a = 0.0, b = slope.tan_phi;
+  if (reference == SlopeReference::least_squares && !fit_line(s, h, a, b)) {
+    a = h[0];
+    b = 0.0;
+  }
+  r.reserve(n);
+  for (int k = 0; k < n; ++k) r.push_back(h[k] - (a + b * s[k]));
   return r;
 }
 
@@ -65,9 +73,9 @@ PowerSpectrum power_spectrum(Span<double> samples, double bin_width, bool hann_w
 }
 
 PowerSpectrum slope_spectrum(const HeightProfile& profile, WallSide wall,
-                             const SlopeMeasurement& slope, bool hann_window) {
+                             const SlopeMeasurement& slope, bool hann_window, SlopeReference reference) {
   if (!slope.valid) return PowerSpectrum();
-  const std::vector<double> r = slope_residual(profile, wall, slope);
+  const std::vector<double> r = slope_residual(profile, wall, slope, reference);
   PowerSpectrum ps = power_spectrum(r, profile.bin_width, hann_window);
   ps.base_length = slope.base;
   return ps;

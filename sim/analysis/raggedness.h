@@ -3,12 +3,20 @@
 //
 // Residual: for the N bins under a slope of region A or B (SlopeMeasurement
 // bins [first_bin, last_bin), ordered from the wall to the toe), with x_k the
-// bin centre and s_k = |x_toe - x_k| its distance from the toe,
-//     r_k = h_k - tan(phi) * s_k      (m),
-// where phi is the angle of Eq. 0.2 (paper: "we subtracted the straight slope
-// (computed from phi computed in Eq. 0.2) from the real slope"). When the
-// base is a whole number of bins (the toe on a bin edge, as measure_slope
-// finds it), sum_k w s_k = base^2 / 2, so the residual has zero mean exactly.
+// bin centre and s_k = |x_toe - x_k| its distance from the toe, the height
+// h_k less a straight slope (m):
+//  * equal_area (the paper's, the default): r_k = h_k - tan(phi) * s_k, phi
+//    the angle of Eq. 0.2 (paper: "we subtracted the straight slope (computed
+//    from phi computed in Eq. 0.2) from the real slope"). When the base is a
+//    whole number of bins (the toe on a bin edge, as measure_slope finds it),
+//    sum_k w s_k = base^2 / 2, so the residual has zero mean exactly. The
+//    line ends at height 0 at the toe: a straight slope that ends h_0 above
+//    the floor (at the outlet's edge, where the material reaches it) leaves
+//    a ramp from -h_0 / 2 to +h_0 / 2 whose spectrum falls as 1 / m^2 over
+//    every mode, roughness of no grain.
+//  * least_squares: r_k = h_k - (a + b s_k), the line fitted to the N
+//    points (s_k, h_k): any straight outline, wherever it ends, and the
+//    bins' stair on it leave no residual.
 //
 // Spectrum: R_m = sum_{k=0}^{N-1} g_k r_k exp(-2 pi i k m / N) (Eigen::FFT,
 // forward, unscaled), g_k = 1 (no window, the default) or the Hann window
@@ -47,16 +55,21 @@ struct PowerSpectrum {
   double roughness_mean_square() const;
 };
 
+// The straight slope the residual is taken about (see above).
+enum class SlopeReference { equal_area, least_squares };
+
 // The residual r_k of a slope (empty if the slope is not valid).
 std::vector<double> slope_residual(const HeightProfile& profile, WallSide wall,
-                                   const SlopeMeasurement& slope);
+                                   const SlopeMeasurement& slope,
+                                   SlopeReference reference = SlopeReference::equal_area);
 
 // The one-sided power spectrum of samples spaced bin_width apart (see above).
 PowerSpectrum power_spectrum(Span<double> samples, double bin_width, bool hann_window = false);
 
 // slope_residual + power_spectrum; an empty spectrum for an invalid slope.
 PowerSpectrum slope_spectrum(const HeightProfile& profile, WallSide wall,
-                             const SlopeMeasurement& slope, bool hann_window = false);
+                             const SlopeMeasurement& slope, bool hann_window = false,
+                             SlopeReference reference = SlopeReference::equal_area);
 
 // The mode-by-mode mean of two spectra over the modes both have; if one is
 // empty, the other.

@@ -74,8 +74,6 @@ class LinkedCells {
     }
   }
 
-  int cell_count() const { return nx_ * ny_; }
-
  private:
   int cell_x(const Vec2& x) const { return static_cast<int>((x.x() - origin_.x()) / cell_size_); }
   int cell_y(const Vec2& x) const { return static_cast<int>((x.y() - origin_.y()) / cell_size_); }

@@ -4,7 +4,7 @@
 // circles came closer to i's than a skin (found by linked cells, sorted by
 // j). Until some particle has moved by half the skin, every pair whose
 // bounding circles overlap is among them: a settled pile keeps one list for
-// thousands of steps, and a step reads each particle's few candidates instead
+// hundreds of steps (docs/performance.md), and a step reads each particle's few candidates instead
 // of sorting everything into cells and scanning 3 x 3 of them.
 //
 // The candidates a step is given are those whose bounding circles overlap

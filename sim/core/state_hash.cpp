@@ -1,6 +1,5 @@
 #include "core/state_hash.h"
 
-#include <cstring>
 #include <vector>
 
 #include "core/world.h"

@@ -36,7 +36,8 @@ int World::add_particle(const std::vector<Vec2>& corners, double density, const 
                                 std::to_string(kMaxCorners) + " are supported");
   check_convex_ccw(corners, "particle " + std::to_string(index));
   if (!(density > 0.0))
-    throw std::invalid_argument("particle " + std::to_string(index) + ": density must be positive");
+    throw std::invalid_argument("particle " + std::to_string(index) + ": density " + std::to_string(density) +
+                                " kg/m^2; expected a positive density");
   const MassProperties m = mass_properties(corners, density);
   Particles& p = particles_;
   p.position.push_back(m.centroid);
@@ -523,13 +524,6 @@ double World::kinetic_energy() const {
   for (int k = 0; k < p.size(); ++k)
     e += 0.5 * p.mass[k] * p.velocity[k].squaredNorm() +
          0.5 * p.inertia[k] * p.angular_velocity[k] * p.angular_velocity[k];
-  return e;
-}
-
-double World::potential_energy() const {
-  const Particles& p = particles_;
-  double e = 0.0;
-  for (int k = 0; k < p.size(); ++k) e -= p.mass[k] * settings_.gravity.dot(p.position[k]);
   return e;
 }
 

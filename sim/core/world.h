@@ -2,7 +2,8 @@
 //
 // A World owns the particles, the fixed polygons and the contacts, and
 // advances them by World::step(): kick, drift, broad phase, contact geometry
-// and forces, accumulation, kick, sanity checks (docs/ARCHITECTURE.md).
+// and forces (refusing overlaps too deep or contained), accumulation, kick,
+// checks of the motion (docs/ARCHITECTURE.md).
 #pragma once
 
 #include <cmath>
@@ -123,7 +124,6 @@ class World {
   void set_forces_valid(bool v) { forces_valid_ = v; }
 
   double kinetic_energy() const;
-  double potential_energy() const;  // gravitational, relative to y = 0
 
  private:
   // The two contact lists a step builds: particle pairs and particle-wall.

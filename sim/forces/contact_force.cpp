@@ -1,7 +1,6 @@
 #include "forces/contact_force.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "geometry/overlap.h"
 

@@ -83,7 +83,7 @@ struct Overlap {
   Vec2 s1 = Vec2::Zero(), s2 = Vec2::Zero();  // ends of the contact line
   double contact_length = 0.0;        // m
   Vec2 normal = Vec2::Zero();         // unit, from i to j
-  Vec2 contact_point = Vec2::Zero();  // where the contact forces act
+  Vec2 contact_point = Vec2::Zero();  // midpoint of S1 S2 (area-weighted for more crossings)
 };
 
 // The overlap of polygons i and j. Cost: O(1) for a regular polygon

@@ -105,7 +105,8 @@ void check_convex_ccw(const std::vector<Vec2>& p, const std::string& what) {
 
 std::vector<Vec2> regular_polygon(int n, double r, double phase) {
   if (n < 3) throw std::invalid_argument("regular_polygon: n must be at least 3, got " + std::to_string(n));
-  if (!(r > 0.0)) throw std::invalid_argument("regular_polygon: radius must be positive");
+  if (!(r > 0.0))
+    throw std::invalid_argument("regular_polygon: radius " + std::to_string(r) + " m; expected a positive radius");
   std::vector<Vec2> p(n);
   for (int k = 0; k < n; ++k) {
     const double a = phase + 2.0 * M_PI * k / n;

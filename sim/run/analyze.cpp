@@ -2,7 +2,7 @@
 
 #include "analysis/contacts.h"
 #include "analysis/inputs.h"
-#include "io/frame_reader.h"
+#include "analysis/frame_reader.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -71,6 +71,9 @@ analysis::CraterAnalysisOptions run_crater_options(const Config& config) {
   o.contacts_complete = true;
   o.bin_width_d = config.real("analysis.bin_width");
   o.floor_threshold_d = config.real("analysis.floor_threshold");
+  o.slope_reference = config.text("analysis.slope_reference") == "least_squares"
+                          ? analysis::SlopeReference::least_squares
+                          : analysis::SlopeReference::equal_area;
   return o;
 }
 
@@ -163,6 +166,14 @@ analysis::MetricList analyze_run(const Run& run) {
     const analysis::PersistenceResult persistence = analysis::persistence(
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
+    // After the unclogging test set k_coh to 0 the heaps and contacts are
+    // those of a dry material, not of the configured k_coh they would be
+    // tabulated and plotted under. (The clogged state: the run's final state
+    // with protocol.unclog = false, or a frame before clog_detected_at.)
+    if (w.settings().law.k_coh != run.config().real("law.k_coh")) {
+      analysis::null_state_metrics(metrics);
+      analysis::clear_heaps(m);
+    }
     add_run_metrics(metrics, run);
     add_protocol_metrics(metrics, p);
     analysis::write_crater_outputs(dir, m, &persistence, &outflow, &series);

@@ -3,7 +3,6 @@
 // sim/analysis (profiles, spectra, distributions, outflow).
 #pragma once
 
-#include <filesystem>
 
 #include "analysis/crater.h"
 #include "run/runner.h"

@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -71,6 +70,11 @@ std::vector<KeySpec> make_registry() {
       real("analysis.floor_threshold", 0.0, 0.0, 5.0, "d",
            "Height up to which a bin of an outline is bare floor (the foot of a slope or heap); 1 "
            "leaves a layer of single grains at the feet out of the base (docs/metrics.md, The heap)."),
+      choice("analysis.slope_reference", "equal_area", {"equal_area", "least_squares"},
+             "The straight slope the raggedness residual of A and B is taken about: equal_area, the "
+             "line of Eq. 0.2 through the toe (the paper's); least_squares, the line fitted to the bin "
+             "tops, which a straight slope ending above the floor leaves no residual (docs/metrics.md, "
+             "Raggedness)."),
 
       real("law.youngs_modulus", 1e7, 0.0, kInf, "N/m",
            "Young's modulus Y of the 2D elastic force Y A / l_c (paper: 1e7).", true),

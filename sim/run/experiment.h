@@ -5,7 +5,6 @@
 // when done() is true. The state round-trips through JSON for checkpoints.
 #pragma once
 
-#include <memory>
 #include <string>
 
 #include "core/world.h"

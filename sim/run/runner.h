@@ -8,7 +8,6 @@
 // that already holds one; a rejected configuration writes nothing.
 #pragma once
 
-#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>

@@ -101,7 +101,6 @@ void DrainingProtocol::after_step(World& world) {
         if (!criteria_.unclog) {
           finish(DrainOutcome::clogged);
         } else {
-          k_coh_before_ = world.settings().law.k_coh;
           world.settings().law.k_coh = 0.0;
           world.set_forces_valid(false);  // the next step starts from forces without cohesion
           phase_ = DrainPhase::unclogging;
@@ -137,7 +136,6 @@ std::string DrainingProtocol::state_json() const {
   j["settled_by_criterion"] = settled_by_criterion_;
   j["clog_time"] = clog_time_;
   j["below_at_clog"] = below_at_clog_;
-  j["k_coh_before"] = k_coh_before_;
   j["flow_resumed"] = flow_resumed_;
   j["ended_at_time_limit"] = ended_at_time_limit_;
   j["opening_pairs"] = opening_pairs_;
@@ -159,7 +157,6 @@ void DrainingProtocol::restore_state(const std::string& text) {
   settled_by_criterion_ = j.at("settled_by_criterion").get<bool>();
   clog_time_ = j.at("clog_time").get<double>();
   below_at_clog_ = j.at("below_at_clog").get<int>();
-  k_coh_before_ = j.at("k_coh_before").get<double>();
   flow_resumed_ = j.at("flow_resumed").get<bool>();
   ended_at_time_limit_ = j.at("ended_at_time_limit").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();

@@ -61,7 +61,6 @@ class DrainingProtocol {
   double opening_time() const { return opening_time_; }
   bool settled_by_criterion() const { return settled_by_criterion_; }
   double clog_detected_time() const { return clog_time_; }
-  double k_coh_before_unclogging() const { return k_coh_before_; }
   // After k_coh = 0: at least unclog_particles more particles have left.
   bool flow_resumed() const { return flow_resumed_; }
   // Particle pairs (i < j) in contact when the stopper was removed.
@@ -94,7 +93,6 @@ class DrainingProtocol {
   bool settled_by_criterion_ = false;
   double clog_time_ = -1.0;
   int below_at_clog_ = 0;
-  double k_coh_before_ = 0.0;
   bool flow_resumed_ = false;
   bool ended_at_time_limit_ = false;
   std::vector<std::pair<int, int>> opening_pairs_;

@@ -1,7 +1,6 @@
 // What the particles of a scene look like and how they are generated.
 #pragma once
 
-#include <cstdint>
 #include <random>
 #include <vector>
 

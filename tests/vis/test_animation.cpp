@@ -110,6 +110,38 @@ TEST(ClogPanelChoice, AnEmptySeriesIsAnError) {
   EXPECT_THROW(clogging_panels({}, 0.1, 0.05), std::invalid_argument);
 }
 
+// Options the run cannot have are errors naming the option and the range, not
+// frames silently clamped into it.
+struct BadAnimation {
+  const char* name;
+  int first, last, every;
+  const char* named;  // the option the message names
+};
+
+class AnimationOptionsOutOfRange : public ::testing::TestWithParam<BadAnimation> {};
+
+TEST_P(AnimationOptionsOutOfRange, AreAnErrorNamingTheOption) {
+  const BadAnimation& c = GetParam();
+  const fs::path run = falling_run(std::string("bad_animation_") + c.name);
+  AnimationOptions a;
+  a.first = c.first;
+  a.last = c.last;
+  a.every = c.every;
+  try {
+    render_animation(run, run / "figures" / "frames", a);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(c.named), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(run / "figures" / "frames"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, AnimationOptionsOutOfRange,
+                         ::testing::Values(BadAnimation{"FirstBeyondTheEnd", 3, -1, 1, "first = 3"},
+                                           BadAnimation{"LastBeforeTheStart", 0, -4, 1, "last = -4"},
+                                           BadAnimation{"EveryZero", 0, -1, 0, "every = 0"}),
+                         [](const ::testing::TestParamInfo<BadAnimation>& i) { return std::string(i.param.name); });
+
 TEST(Animation, WritesOneFramePerEntryOfEqualSize) {
   const fs::path run = falling_run("anim");
   const fs::path out = run / "figures" / "anim";

@@ -293,6 +293,20 @@ TEST(Plots, APlotWithoutDataSaysSo) {
   expect_baseline(f, "plot_no_data");
 }
 
+TEST(Plots, ASmallerSizeThanTheSmallestIsAnError) {
+  PlotSeries s;
+  s.x = {0, 1};
+  s.y = {0, 1};
+  PlotOptions o = small();
+  o.width = kMinPlotWidth - 1;
+  EXPECT_THROW(plot_xy({s}, o), std::invalid_argument);
+  o.width = kMinPlotWidth;
+  o.height = kMinPlotHeight - 1;
+  EXPECT_THROW(plot_xy({s}, o), std::invalid_argument);
+  o.height = kMinPlotHeight;
+  EXPECT_NO_THROW(plot_xy({s}, o));
+}
+
 TEST(Plots, AngleOfReposeCGroupedMatchesBaseline) {
   PlotOptions o = small();
   o.group_by = "series";

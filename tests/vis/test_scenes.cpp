@@ -244,6 +244,42 @@ TEST(Field, UnknownArrayThrowsNamingTheArrays) {
   }
 }
 
+TEST(Field, AnArrayOfAnotherLengthThanTheParticlesIsAnError) {
+  FrameData f = moving_heap();
+  vtkDataArray* speed = f.particles->GetCellData()->GetArray("kinetic_energy");
+  ASSERT_NE(speed, nullptr);
+  speed->SetNumberOfTuples(speed->GetNumberOfTuples() - 1);
+  try {
+    render_field(f, "kinetic_energy", small());
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("one per particle"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Figure, ANarrowerWidthThanTheSmallestIsAnError) {
+  FigureOptions o = small();
+  o.width = kMinFigureWidth - 1;
+  EXPECT_THROW(render_layers(moving_heap(), o), std::invalid_argument);
+  o.width = kMinFigureWidth;
+  EXPECT_NO_THROW(render_layers(moving_heap(), o));
+}
+
+TEST(Palette, AColourThatIsNotSixHexDigitsIsAnErrorNamingIt) {
+  for (const char* bad : {"#12345G", "123456", "#1234567", "#12345"}) {
+    try {
+      Rgb::hex(bad);
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  const Rgb c = Rgb::hex("#FF8000");
+  EXPECT_DOUBLE_EQ(c.r, 1.0);
+  EXPECT_DOUBLE_EQ(c.g, 128 / 255.0);
+  EXPECT_DOUBLE_EQ(c.b, 0.0);
+}
+
 TEST(Field, SpeedIsTheMagnitudeOfVelocity) {
   FrameData f;
   Particle p;

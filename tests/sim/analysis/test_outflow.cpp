@@ -107,6 +107,35 @@ TEST(OutflowRate, EndsWhereTheLawChanged) {
   EXPECT_FALSE(early.rate.valid);
 }
 
+// The paper's Fig. 8 protocol: nothing leaves through the clogged outlet
+// (20 grains over it) until k_coh is set to 0 at 0.25 s, after which 200
+// grains drain at 400 /s. The clog is the configured law's; the flow that
+// k_coh = 0 started does not hide it (searched over the whole series, the
+// first change of the count would come only after 0.25 s, and the flow then
+// ends drained).
+TEST(FlowStop, AClogAnsweredByKcohZeroIsFoundBeforeTheLawChanged) {
+  OutflowSeries series;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * 0.005;
+    const double below = 400.0 * (std::clamp(t, 0.3, 0.8) - 0.3);
+    series.t.push_back(t);
+    series.below.push_back(below);
+    series.above.push_back(t < 0.3 ? 20.0 : std::max(0.0, 20.0 - below));
+  }
+  const double law_changed = 0.25;
+  const OutflowMeasurements o = measure_outflow(series, ClogCriteria(), 0.2, 0.8, law_changed);
+  ASSERT_TRUE(o.stop.stopped);
+  EXPECT_TRUE(o.stop.clogged);
+  EXPECT_FALSE(o.stop.resumed);  // the flow after k_coh = 0 is unclogged_after_k_coh_zero's
+  EXPECT_DOUBLE_EQ(o.stop.t_stop, 0.0);
+  EXPECT_EQ(o.stop.above_at_stop, 20.0);
+  EXPECT_FALSE(o.rate.valid);  // nothing left before the law changed
+  // Over the whole series the same samples show a drained crater.
+  const FlowStop whole = detect_flow_stop(series.t, series.below, series.above);
+  ASSERT_TRUE(whole.stopped);
+  EXPECT_FALSE(whole.clogged);
+}
+
 TEST(OutflowRate, ExplicitWindowAndNoOutflow) {
   const Series s = discharge(100.0, 0.0, 1.0, 1.5, 5, 5);
   const RateFit f = fit_rate(s.t, s.below, 0.0975, 0.9025);  // samples 0.1 .. 0.9
@@ -163,6 +192,41 @@ TEST(FlowStop, StallShorterThanTheHoldTimeIsNoStop) {
   EXPECT_TRUE(f.resumed);
   EXPECT_NEAR(f.t_stop, 0.3, 1e-9);
 }
+
+// A stop is a clog only if material stays over the outlet throughout the
+// stop: the fewest grains above it during the plateau decide, not those at
+// its start or end (a grain rolling in after the crater drained, or an arch
+// that let its grains through and was refilled).
+class ClogJudgedOverThePlateau : public ::testing::TestWithParam<std::vector<double>> {};
+
+TEST_P(ClogJudgedOverThePlateau, ByTheFewestGrainsAboveTheOutlet) {
+  const std::vector<double>& above_on_plateau = GetParam();
+  OutflowSeries s;
+  for (int k = 0; k < 10; ++k) {  // flow: 10 samples, one grain each
+    s.t.push_back(0.01 * k);
+    s.below.push_back(k);
+    s.above.push_back(5);
+  }
+  for (std::size_t k = 0; k < above_on_plateau.size(); ++k) {  // the plateau: 0.25 s
+    s.t.push_back(0.1 + 0.05 * static_cast<double>(k));
+    s.below.push_back(10);
+    s.above.push_back(above_on_plateau[k]);
+  }
+  ClogCriteria c;
+  c.hold_time = 0.2;
+  const FlowStop f = detect_flow_stop(s.t, s.below, s.above, c);
+  ASSERT_TRUE(f.stopped);
+  double fewest = above_on_plateau[0];
+  for (double a : above_on_plateau) fewest = std::min(fewest, a);
+  EXPECT_EQ(f.above_at_stop, fewest);
+  EXPECT_EQ(f.clogged, fewest >= 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Plateaus, ClogJudgedOverThePlateau,
+                         ::testing::Values(std::vector<double>{5, 5, 0, 0, 5, 5},  // emptied, refilled
+                                           std::vector<double>{0, 0, 0, 0, 0, 1},  // drained, one rolls in
+                                           std::vector<double>{5, 5, 5, 5, 5, 0},  // the arch let go at the end
+                                           std::vector<double>{5, 4, 3, 3, 4, 5}));  // a clog throughout
 
 TEST(FlowStop, ToleranceIgnoresSingleParticleJitter) {
   // A plateau at 50 with +-1 jitter (a grain bouncing across y_floor).

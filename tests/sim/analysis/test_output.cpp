@@ -128,14 +128,6 @@ TEST_F(OutputFixture, CraterOutputsAreWrittenAtomicallyWithHeaders) {
   EXPECT_FALSE(j.contains("contact_persistence_all"));  // not given
 }
 
-TEST_F(OutputFixture, AtomicWriteReplacesTheFileAndReportsFailures) {
-  const std::string path = (dir / "a.txt").string();
-  write_file_atomic(path, "first");
-  write_file_atomic(path, "second");
-  EXPECT_EQ(read_text(path), "second");
-  EXPECT_THROW(write_file_atomic((dir / "missing" / "b.txt").string(), "x"), std::runtime_error);
-}
-
 TEST(Csv, ColumnsOfUnequalLengthAreRejected) {
   EXPECT_THROW(csv_text({{"a", {1, 2}}, {"b", {1}}}), std::invalid_argument);
   EXPECT_EQ(csv_text({{"a[m]", {1.5, std::nan("")}}}), "a[m]\n1.5\nnan\n");

@@ -81,6 +81,69 @@ TEST(SlopeResidual, ExactTriangleLeavesAZeroMeanResidual) {
   EXPECT_NEAR(std::sqrt(square / N), R * std::sqrt((1.0 - 1.0 / (N * N)) / 12.0), 1e-9 * R);
 }
 
+// An outline h(s) over s = 0 .. L from a wall at x_wall (s growing towards
+// +x for sx = +1, -x for sx = -1), built from `strips` thin vertical strips
+// (convex quadrilaterals) whose tops follow h.
+template <class Height>
+PolygonSoup strips_under(const Height& h, double x_wall, double sx, double L, int strips) {
+  PolygonSoup soup;
+  for (int k = 0; k < strips; ++k) {
+    const double s0 = L * k / strips, s1 = L * (k + 1) / strips;
+    std::vector<Vec2> q = {{x_wall + sx * s0, 0.0},
+                           {x_wall + sx * s1, 0.0},
+                           {x_wall + sx * s1, h(s1)},
+                           {x_wall + sx * s0, h(s0)}};
+    if (sx < 0) std::reverse(q.begin(), q.end());
+    soup.add(q);
+  }
+  return soup;
+}
+
+// A straight slope that ends h0 above the floor at the end of its range (the
+// outlet's edge, where the material reaches it): h(s) = H - (H - h0) s / L.
+// The line of Eq. 0.2 ends at 0 at the toe, so its residual is the ramp
+// -h0 + 2 h0 s / L (same area: tan(phi) = (H + h0) / L), of rms h0 / sqrt(3),
+// roughness that no grain has; the least-squares line takes the outline
+// exactly (the bin tops, at the bins' wall-side edges, lie on a line too).
+class StraightSlopeAboveTheFloor : public ::testing::TestWithParam<WallSide> {};
+
+TEST_P(StraightSlopeAboveTheFloor, LeavesTheEqualAreaLineARampAndTheFittedLineNothing) {
+  const WallSide wall = GetParam();
+  const double w = 0.0005, L = 0.05, H = 0.03, h0 = 0.002;
+  const double x_wall = wall == WallSide::left ? 0.0 : L;
+  const double sx = wall == WallSide::left ? 1.0 : -1.0;
+  auto h = [&](double s) { return H - (H - h0) * s / L; };
+  const PolygonSoup soup = strips_under(h, x_wall, sx, L, 200);
+  const HeightProfile prof = height_profile(soup.view(), {}, 0.0, L, w, 0.0);
+  const SlopeMeasurement m = measure_slope(prof, wall);
+  ASSERT_TRUE(m.valid);
+  ASSERT_NEAR(m.base, L, 1e-12);  // the material reaches the end of the range
+  auto rms = [](const std::vector<double>& r) {
+    double mean = 0.0, square = 0.0;
+    for (double v : r) mean += v;
+    mean /= r.size();
+    for (double v : r) square += (v - mean) * (v - mean);
+    return std::sqrt(square / r.size());
+  };
+  const std::vector<double> paper = slope_residual(prof, wall, m, SlopeReference::equal_area);
+  const std::vector<double> fitted = slope_residual(prof, wall, m, SlopeReference::least_squares);
+  ASSERT_EQ(paper.size(), 100u);
+  ASSERT_EQ(fitted.size(), 100u);
+  // The ramp, give or take the bins' own ramp of rise tan(phi) w.
+  EXPECT_NEAR(rms(paper), h0 / std::sqrt(3.0), (H - h0) / L * w);
+  EXPECT_LT(rms(fitted), 1e-12 * H);
+  for (double v : fitted) EXPECT_NEAR(v, 0.0, 1e-12 * H);
+  // Through the spectrum: the fitted reference leaves no mode.
+  const PowerSpectrum ps = slope_spectrum(prof, wall, m, false, SlopeReference::least_squares);
+  EXPECT_LT(std::sqrt(ps.roughness_mean_square()), 1e-12 * H);
+  EXPECT_NEAR(std::sqrt(slope_spectrum(prof, wall, m).roughness_mean_square()), rms(paper), 1e-12 * H);
+}
+
+INSTANTIATE_TEST_SUITE_P(Crater, StraightSlopeAboveTheFloor, ::testing::Values(WallSide::left, WallSide::right),
+                         [](const ::testing::TestParamInfo<WallSide>& i) {
+                           return i.param == WallSide::left ? std::string("A") : std::string("B");
+                         });
+
 struct RoughCase {
   int mode;
   bool hann;
@@ -113,17 +176,7 @@ TEST_P(RoughSlopeTest, SineRoughnessPeaksAtItsWavenumber) {
   auto h = [&](double s) {
     return s >= L ? 0.0 : tanphi * (L - s) + a * std::sin(2 * kPi * m0 * s / L);
   };
-  PolygonSoup soup;
-  const int strips = 2 * n;
-  for (int k = 0; k < strips; ++k) {
-    const double s0 = L * k / strips, s1 = L * (k + 1) / strips;
-    std::vector<Vec2> q = {{x_wall + sx * s0, 0.0},
-                           {x_wall + sx * s1, 0.0},
-                           {x_wall + sx * s1, h(s1)},
-                           {x_wall + sx * s0, h(s0)}};
-    if (sx < 0) std::reverse(q.begin(), q.end());
-    soup.add(q);
-  }
+  const PolygonSoup soup = strips_under(h, x_wall, sx, L, 2 * n);
   const double x0 = c.wall == WallSide::left ? 0.0 : -0.02;
   const double x1 = x0 + 0.14;
   const HeightProfile prof = height_profile(soup.view(), {}, x0, x1, w, 0.0);

@@ -303,6 +303,8 @@ INSTANTIATE_TEST_SUITE_P(
                       TangentialCase{"stuck_against_the_spring", 0.1, -0.01, 1e-3, 1.0, 0.12, 0.11, false},
                       TangentialCase{"sliding", 0.5, -0.2, 1e-3, 0.6, 0.6, 0.6, true},
                       TangentialCase{"sliding_back_through_zero", 0.1, 0.5, 1e-3, 0.3, -0.3, -0.3, true},
+                      // The viscous part outweighs the spring: the contact slides the viscous way.
+                      TangentialCase{"viscous_outweighs_the_spring", 0.1, 0.8, 1e-6, 0.6, -0.6, -0.6, true},
                       TangentialCase{"re_evaluation_keeps_the_spring", 0.3, 0.0, 0.0, 0.6, 0.3, 0.3, false},
                       TangentialCase{"re_evaluation_only_caps", 0.8, 0.0, 0.0, 0.6, 0.6, 0.6, true}),
     [](const ::testing::TestParamInfo<TangentialCase>& i) { return std::string(i.param.name); });

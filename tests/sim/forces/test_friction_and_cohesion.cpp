@@ -22,12 +22,16 @@ struct IncineRun {
   std::vector<double> t, vx, x;
 };
 
-IncineRun slide(double incline_deg, double duration) {
+// `between_walls`: the floor is wall 1 of three, the others far away, so that
+// its contact's history must be found under its own wall index.
+IncineRun slide(double incline_deg, double duration, bool between_walls = false) {
   const double th = incline_deg * M_PI / 180.0;
   WorldSettings s;
   s.gravity = kG * Vec2(std::sin(th), -std::cos(th));
   World w(s);
+  if (between_walls) w.add_wall("far left", box(-0.3, 0.1, -0.25, 0.2));
   w.add_wall("floor", box(-0.2, -1e-3, 0.2, 0.0));
+  if (between_walls) w.add_wall("far right", box(0.25, 0.1, 0.3, 0.2));
   // Start at the static overlap depth: Y s delta / l_c = m g cos(theta), l_c = s.
   const double m = kDensity * kSide * kSide;
   const double depth = m * kG * std::cos(th) / s.law.youngs_modulus;
@@ -86,6 +90,23 @@ TEST_P(Incline, RestsBelowArctanMuAndSlidesWithCoulombAccelerationAbove) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Angles, Incline, ::testing::Values(10.0, 25.0, 29.5, 32.5, 36.0, 40.0));
+
+// The static friction of a wall contact is its own spring, kept under the
+// pair (particle, wall): with the floor as the middle one of three walls the
+// square rests as it does on a floor alone, to the same bits.
+class InclineBetweenWalls : public ::testing::TestWithParam<double> {};
+
+TEST_P(InclineBetweenWalls, RestsAsOnTheFloorAlone) {
+  const double deg = GetParam();
+  const IncineRun alone = slide(deg, 0.02), between = slide(deg, 0.02, true);
+  ASSERT_EQ(alone.x.size(), between.x.size());
+  for (std::size_t k = 0; k < alone.x.size(); ++k) {
+    ASSERT_EQ(between.x[k], alone.x[k]) << "at " << deg << " deg, t = " << alone.t[k] << " s";
+    ASSERT_EQ(between.vx[k], alone.vx[k]) << "at " << deg << " deg, t = " << alone.t[k] << " s";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Angles, InclineBetweenWalls, ::testing::Values(10.0, 25.0, 29.5));
 
 // Cohesion: a square hanging under a ceiling, face to face. The net upward
 // pull of the contact is k_coh s - Y s delta / l_c: largest, k_coh s, as the

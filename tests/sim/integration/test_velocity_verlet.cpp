@@ -9,6 +9,7 @@
 
 #include "../../support/test_scenes.h"
 #include "core/world.h"
+#include "integration/velocity_verlet.h"
 
 namespace polygran {
 namespace {
@@ -38,6 +39,34 @@ TEST(FreeFlight, FollowsTheParabolaAndTurnsUniformlyToRounding) {
   EXPECT_LT((p.velocity[0] - expected_v).norm(), 2 * steps * eps * std::max(v0.norm(), expected_v.norm()));
   EXPECT_NEAR(p.angle[0], omega * t, steps * eps * omega * t);
   EXPECT_EQ(p.angular_velocity[0], omega);
+  // Its kinetic energy is that of translation and rotation.
+  const double e = 0.5 * p.mass[0] * p.velocity[0].squaredNorm() + 0.5 * p.inertia[0] * omega * omega;
+  EXPECT_NEAR(w.kinetic_energy(), e, 1e-14 * e);
+  EXPECT_GT(0.5 * p.inertia[0] * omega * omega, 1e-6 * e);  // the rotation is not negligible in it
+}
+
+// A constant torque turns a body as a constant force moves it: the angle
+// follows tau t^2 / (2 I) and the angular velocity tau t / I, to rounding.
+TEST(FreeFlight, AConstantTorqueTurnsTheBodyUniformlyFaster) {
+  WorldSettings s;
+  World w(s);
+  w.add_particle(ngon_at(15, 0.5e-3, Vec2::Zero()), 5000.0, Vec2::Zero());
+  Particles p = w.particles();
+  const double tau = 1e-9;  // N m
+  p.force[0] = Vec2::Zero();
+  p.torque[0] = tau;
+  const int steps = 50000;
+  const double dt = s.dt;
+  for (int k = 0; k < steps; ++k) {
+    kick(p, 0, 1, 0.5 * dt);
+    drift(p, 0, 1, dt);
+    kick(p, 0, 1, 0.5 * dt);
+  }
+  const double t = steps * dt, eps = std::numeric_limits<double>::epsilon();
+  const double omega = tau * t / p.inertia[0], angle = 0.5 * tau * t * t / p.inertia[0];
+  EXPECT_NEAR(p.angular_velocity[0], omega, 2 * steps * eps * omega);
+  EXPECT_NEAR(p.angle[0], angle, steps * eps * angle);
+  EXPECT_EQ(p.position[0], w.particles().position[0]);  // no force, no motion
 }
 
 // An oblique collision of two spinning 15-gons (no gravity), stepped to the

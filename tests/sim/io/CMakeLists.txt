@@ -5,6 +5,7 @@ target_link_libraries(io_pile_runner PRIVATE polygran_sim nlohmann_json::nlohman
 target_compile_options(io_pile_runner PRIVATE ${POLYGRAN_WARNINGS})
 
 add_executable(test_io
+  test_atomic_file.cpp
   test_checkpoint.cpp
   test_interrupt.cpp
   test_killed_run.cpp

@@ -24,8 +24,9 @@ namespace fs = std::filesystem;
 
 struct CraterOutcome {
   double angle_A = 0, angle_B = 0, angle_C = 0;
-  bool clog = false, resumed = false;
+  bool clog = false, resumed = false, clogged = false;
   double discharged = 0;
+  double contact_length = 0, contacts_per_particle = 0, outflow_rate = 0;
 };
 
 double value(const analysis::MetricList& m, const std::string& name) {
@@ -57,6 +58,10 @@ CraterOutcome run_crater(const std::string& name, const std::vector<std::string>
   o.clog = value(m, "clog_detected") != 0;
   o.resumed = value(m, "unclogged_after_k_coh_zero") != 0;
   o.discharged = value(m, "discharged");
+  o.clogged = value(m, "clogged") != 0;
+  o.contact_length = value(m, "contact_length_mean");
+  o.contacts_per_particle = value(m, "contacts_per_particle_ABC");
+  o.outflow_rate = value(m, "outflow_rate");
   fs::remove_all(dir);
   return o;
 }
@@ -143,6 +148,15 @@ TEST(CraterEndToEnd, NarrowCohesiveOutletClogsAndFlowsAgainWithoutCohesion) {
   EXPECT_TRUE(o.clog);
   EXPECT_TRUE(o.resumed);
   EXPECT_GT(o.discharged, 20.0);
+  // The series shows the clog too: its stop is looked for before k_coh = 0.
+  EXPECT_TRUE(o.clogged);
+  // What is left is the heap of a dry material: nothing is measured of it
+  // that a table would put under k_coh = 5e4 N/m.
+  EXPECT_TRUE(std::isnan(o.angle_A));
+  EXPECT_TRUE(std::isnan(o.angle_B));
+  EXPECT_TRUE(std::isnan(o.angle_C));
+  EXPECT_TRUE(std::isnan(o.contact_length));
+  EXPECT_TRUE(std::isnan(o.contacts_per_particle));
 }
 
 }  // namespace

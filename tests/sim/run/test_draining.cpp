@@ -7,7 +7,7 @@
 #include "run/config.h"
 #include "run/analyze.h"
 #include "run/runner.h"
-#include "io/frame_reader.h"
+#include "analysis/frame_reader.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>

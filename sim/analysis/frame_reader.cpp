@@ -1,4 +1,4 @@
-#include "io/frame_reader.h"
+#include "analysis/frame_reader.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
