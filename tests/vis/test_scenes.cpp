@@ -197,17 +197,28 @@ FrameData moving_heap() {
   return f;
 }
 
-TEST(Field, SpeedMatchesBaseline) { expect_baseline(render_field(moving_heap(), "speed", small()), "field_speed"); }
+// A heap coloured by a field: its colours, colour bar and caption as the
+// committed image has them.
+struct FieldCase {
+  const char* array;
+  bool log_scale;
+  const char* baseline;
+};
 
-TEST(Field, ContactsMatchBaseline) {
-  expect_baseline(render_field(moving_heap(), "contacts", small()), "field_contacts");
-}
+class FieldImage : public ::testing::TestWithParam<FieldCase> {};
 
-TEST(Field, KineticEnergyLogScaleMatchesBaseline) {
+TEST_P(FieldImage, MatchesBaseline) {
+  const FieldCase& c = GetParam();
   FigureOptions o = small();
-  o.log_scale = true;
-  expect_baseline(render_field(moving_heap(), "kinetic_energy", o), "field_kinetic_energy_log");
+  o.log_scale = c.log_scale;
+  expect_baseline(render_field(moving_heap(), c.array, o), c.baseline);
 }
+
+INSTANTIATE_TEST_SUITE_P(Fields, FieldImage,
+                         ::testing::Values(FieldCase{"speed", false, "field_speed"},
+                                           FieldCase{"contacts", false, "field_contacts"},
+                                           FieldCase{"kinetic_energy", true, "field_kinetic_energy_log"}),
+                         [](const ::testing::TestParamInfo<FieldCase>& i) { return std::string(i.param.baseline); });
 
 TEST(Field, SlowestAndFastestParticlesGetTheEndsOfViridis) {
   const FrameData f = moving_heap();

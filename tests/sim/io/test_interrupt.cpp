@@ -5,35 +5,33 @@
 
 #include <csignal>
 #include <ctime>
+#include <string>
 
 #include "io/interrupt.h"
 
 namespace polygran {
 namespace {
 
-TEST(Interrupt, SigintSetsTheFlagInsteadOfTerminating) {
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, TheSignalSetsTheFlagInsteadOfTerminating) {
+  const int signal = GetParam();
   install_interrupt_handlers();
   clear_interrupt();
   EXPECT_FALSE(interrupt_requested());
-  std::raise(SIGINT);
+  std::raise(signal);
   EXPECT_TRUE(interrupt_requested());
-  EXPECT_EQ(interrupt_signal(), SIGINT);
+  EXPECT_EQ(interrupt_signal(), signal);
   clear_interrupt();
   EXPECT_FALSE(interrupt_requested());
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 }
 
-TEST(Interrupt, SigtermSetsTheFlagInsteadOfTerminating) {
-  install_interrupt_handlers();
-  clear_interrupt();
-  std::raise(SIGTERM);
-  EXPECT_TRUE(interrupt_requested());
-  EXPECT_EQ(interrupt_signal(), SIGTERM);
-  clear_interrupt();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-}
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return i.param == SIGINT ? std::string("Sigint") : std::string("Sigterm");
+                         });
 
 TEST(InterruptDeathTest, ASecondSignalAfterTheRepeatWindowTerminatesTheProcess) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
