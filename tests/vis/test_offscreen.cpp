@@ -110,7 +110,7 @@ TEST(Offscreen, MultisamplingBlendsEdges) {
   EXPECT_GT(intermediate(4), 20);
 }
 
-TEST(Offscreen, ManyCanvasesInTurn) {
+TEST(Offscreen, CanvasesMadeOneAfterAnotherEachDrawAtTheirOwnSize) {
   for (int k = 0; k < 5; ++k) {
     OffscreenCanvas canvas(40 + k, 30, 4);
     canvas.window()->AddRenderer(square_scene());

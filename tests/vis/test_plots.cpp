@@ -319,7 +319,7 @@ TEST(Plots, SpectraLogLogMatchBaseline) {
   expect_baseline(f, "plot_spectra");
 }
 
-TEST(Plots, EverySweepFigureRenders) {
+TEST(Plots, TheContactAndPersistencePlotsDrawEverySeries) {
   const Table t = parse_csv(kSweep);
   PlotOptions o = small();
   o.group_by = "series";

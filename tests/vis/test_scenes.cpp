@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <vtkCellData.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
 #include <vtkPolyData.h>
 
 #include "fixtures.h"
@@ -769,11 +772,29 @@ TEST(Views, ExplicitViewAndSizeAreHonoured) {
   EXPECT_NEAR(v.world.xmax, 5e-3, 2 / v.pixels_per_metre);
 }
 
-TEST(Views, WritesPng) {
+// The PNG is the figure: its folder is made, and reading the file back gives
+// the rendered image, pixel for pixel (PNG rows run top down, the image's
+// bottom up).
+TEST(SavePng, WritesTheFiguresPixelsIntoANewFolder) {
   const auto dir = test::scratch_dir("png");
-  render_layers(heap_frame(), small(), dir / "sub" / "layers.png");
-  EXPECT_TRUE(std::filesystem::exists(dir / "sub" / "layers.png"));
-  EXPECT_GT(std::filesystem::file_size(dir / "sub" / "layers.png"), 1000u);
+  const std::filesystem::path png = dir / "sub" / "layers.png";
+  render_layers(heap_frame(), small(), png);
+  const Figure f = render_layers(heap_frame(), small());
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(png.string().c_str());
+  reader->Update();
+  vtkImageData* read = reader->GetOutput();
+  ASSERT_EQ(read->GetDimensions()[0], f.width());
+  ASSERT_EQ(read->GetDimensions()[1], f.height());
+  ASSERT_GE(read->GetNumberOfScalarComponents(), 3);
+  int differing = 0;
+  for (int j = 0; j < f.height(); ++j)
+    for (int i = 0; i < f.width(); ++i) {
+      const auto* v = static_cast<const unsigned char*>(read->GetScalarPointer(i, j, 0));
+      const std::array<unsigned char, 3> p = f.pixel(i, j);
+      differing += v[0] != p[0] || v[1] != p[1] || v[2] != p[2];
+    }
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace
