@@ -701,15 +701,23 @@ figures = false
   }
 }
 
+// A pile of one row, 0.01 s, three frames, no figures, run into a scratch folder.
+fs::path tiny_pile_run(const std::string& name) {
+  const fs::path cfg = write_config("tiny_" + name,
+                                    "[run]\nscene = \"pile\"\nmax_time = 0.01\n[pile]\nwidth = 6\nrows = 1\n"
+                                    "[output]\nframe_interval = 0.005\nfigures = false\n");
+  const fs::path out = scratch(name);
+  const Result r = polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
+}
+
 // A figure a run cannot have, asked for by name, is a usage error (2), and
 // a damaged frame file an error naming it (1); neither leaves a figures folder.
 TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
   if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
-  const fs::path cfg = write_config("tiny_pile_render",
-                                    "[run]\nscene = \"pile\"\nmax_time = 0.01\n[pile]\nwidth = 6\nrows = 1\n"
-                                    "[output]\nframe_interval = 0.005\nfigures = false\n");
-  const fs::path out = scratch("pile_render");
-  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --out " + quote(out.string())).exit_code, 0);
+  const fs::path out = tiny_pile_run("pile_render");
+  ASSERT_TRUE(fs::exists(out / "checkpoint.pgc"));
   for (const char* kind : {"crater", "clogging", "outflow", "\"\"", "layers,crater"}) {
     const Result r = polygran("render " + quote(out.string()) + " --what " + kind);
     EXPECT_EQ(r.exit_code, 2) << kind << "\n" << r.output;
@@ -744,6 +752,24 @@ fs::path short_tiny_run(const std::string& name) {
   const Result r = polygran("run " + quote(cfg.string()) + " --out " + quote(out.string()) + " --set run.max_time=0.2");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
+}
+
+// "all" draws every figure of a run but the animation, which is drawn when
+// asked for: its frames 960 px wide by default, --width wide when given.
+TEST(Cli, RenderDrawsTheAnimationOnlyWhenAskedFor) {
+  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  const fs::path out = tiny_pile_run("pile_animation");
+  ASSERT_TRUE(fs::exists(out / "checkpoint.pgc"));
+  const Result all = polygran("render " + quote(out.string()));
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  EXPECT_TRUE(fs::exists(out / "figures" / "layers.png"));
+  EXPECT_FALSE(fs::exists(out / "figures" / "frames"));
+  const Result animation = polygran("render " + quote(out.string()) + " --what animation");
+  ASSERT_EQ(animation.exit_code, 0) << animation.output;
+  EXPECT_EQ(png_size(out / "figures" / "frames" / "frame_000000.png").first, 960u);
+  const Result narrow = polygran("render " + quote(out.string()) + " --what animation --width 320");
+  ASSERT_EQ(narrow.exit_code, 0) << narrow.output;
+  EXPECT_EQ(png_size(out / "figures" / "frames" / "frame_000000.png").first, 320u);
 }
 
 // --width sizes the plots too (4:3), and the kinds may be listed with spaces.

@@ -186,6 +186,12 @@ TEST(Annotations, CaptionNamesSeriesKcohTimeAndFrame) {
   expect_baseline(render_layers(heap_frame(6, 2), o), "layers_caption");
 }
 
+TEST(Annotations, TheCaptionNamesEachPartFrameZeroIncluded) {
+  // (10 to the 5, with a superscript five.)
+  EXPECT_EQ(detail::frame_caption("run", 1e5, 0.0, 0, ""), "run  |  k_coh = 10\xE2\x81\xB5 N/m  |  t = 0.000 s  |  frame 0");
+  EXPECT_EQ(detail::frame_caption("", std::nan(""), 0.25, -1, "extra"), "t = 0.250 s  |  extra");
+}
+
 // --------------------------------------------------------------- fields
 
 FrameData moving_heap() {
@@ -373,6 +379,20 @@ TEST(LogTicks, NoPowerOfTenInsideGivesNone) {
 
 // Kinetic energy over 1e-20..1e3 J on a log scale: the bar gets a few whole
 // decades (was 24 overlapping labels), at both figure widths.
+// Contact numbers are coloured on one scale from 0 to at least 6, so that two
+// frames (or runs) compare: a heap whose grains have 2 to 4 contacts still
+// shows 0 at the bottom of the bar, 6 at its top.
+TEST(Field, ContactNumbersAreColouredFromZeroToAtLeastSix) {
+  FrameData f = heap_frame(8, 2);
+  std::vector<Particle> ps = test::heap(24, 8, 2, kR);
+  for (std::size_t k = 0; k < ps.size(); ++k) ps[k].contacts = static_cast<int>(k % 3) + 2;
+  f.particles = test::make_particles(ps);
+  const Figure fig = render_field(f, "contacts", small());
+  ASSERT_GE(fig.colorbar_labels.size(), 2u);
+  EXPECT_EQ(fig.colorbar_labels.front(), "0");
+  EXPECT_EQ(fig.colorbar_labels.back(), "6");
+}
+
 TEST(Field, KineticEnergyOverManyDecadesGetsAFewDecadeLabels) {
   FrameData f = heap_frame(8, 2);
   std::vector<Particle> ps = test::heap(24, 8, 2, kR);

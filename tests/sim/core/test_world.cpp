@@ -86,6 +86,45 @@ TEST(ParticleLimit, IsRefusedBeforeAnyParticleBeyondItIsAdded) {
   EXPECT_EQ(w.particles().size(), 40);
 }
 
+// The hash the determinism tests compare sees every dynamic field: a
+// difference in the last bits of a centre, a velocity or an angular velocity
+// (and, a step later, in the angle and the forces) changes it.
+struct HashedChange {
+  const char* name;
+  Vec2 shift, velocity;  // m, m/s
+  double angular_velocity;  // rad/s
+};
+
+void PrintTo(const HashedChange& c, std::ostream* os) { *os << c.name; }
+
+class StateHashSees : public ::testing::TestWithParam<HashedChange> {};
+
+TEST_P(StateHashSees, ADifferenceInTheLastBits) {
+  const HashedChange& c = GetParam();
+  auto world = [](const Vec2& shift, const Vec2& v, double omega) {
+    World w;
+    w.add_wall("floor", box(-0.01, -1e-3, 0.01, 0.0));
+    w.add_particle(testing::ngon_at(15, 0.5e-3, Vec2(0.0, 0.49e-3) + shift), 5000.0, Vec2(0.01, 0.0) + v,
+                   1.0 + omega);
+    return w;
+  };
+  World a = world(Vec2::Zero(), Vec2::Zero(), 0.0), b = world(c.shift, c.velocity, c.angular_velocity),
+        same = world(Vec2::Zero(), Vec2::Zero(), 0.0);
+  EXPECT_EQ(state_hash(a), state_hash(same));
+  EXPECT_NE(state_hash(a), state_hash(b)) << "before any step";
+  a.step();
+  b.step();
+  same.step();
+  EXPECT_EQ(state_hash(a), state_hash(same));
+  EXPECT_NE(state_hash(a), state_hash(b)) << "after a step";
+}
+
+INSTANTIATE_TEST_SUITE_P(Fields, StateHashSees,
+                         ::testing::Values(HashedChange{"Centre", Vec2(1e-18, 0.0), Vec2::Zero(), 0.0},
+                                           HashedChange{"Velocity", Vec2::Zero(), Vec2(0.0, 1e-17), 0.0},
+                                           HashedChange{"AngularVelocity", Vec2::Zero(), Vec2::Zero(), 1e-15}),
+                         [](const ::testing::TestParamInfo<HashedChange>& i) { return std::string(i.param.name); });
+
 TEST(Determinism, StateHashIsTheSameForOneAndTwoThreadsAndAcrossRuns) {
   auto run = [](int threads) {
     World w = small_pile(4, threads, 1e5);

@@ -9,6 +9,8 @@
 #include "run/runner.h"
 #include "analysis/frame_reader.h"
 
+#include <nlohmann/json.hpp>
+
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkPolyData.h>
@@ -71,6 +73,40 @@ TEST(Draining, StateRoundTripsExactly) {
   EXPECT_EQ(b.phase(), a.phase());
 }
 
+// Every field of the state is restored, not only those a settling run has
+// set: a state in the unclogging phase whose flow resumed, each field given a
+// value other than its default, reads back to the same text.
+TEST(Draining, EveryFieldOfTheStateIsRestored) {
+  const Config c = tiny_crater();
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  DrainingProtocol a(*scene, c.draining());
+  nlohmann::json j = nlohmann::json::parse(a.state_json());
+  j["phase"] = static_cast<int>(DrainPhase::unclogging);
+  j["outcome"] = static_cast<int>(DrainOutcome::unclogged);
+  j["next_check"] = 0.321;
+  j["rest_since"] = 0.3;
+  j["last_outflow_time"] = 0.29;
+  j["last_below"] = 17;
+  j["opening_time"] = 0.12;
+  j["settled_by_criterion"] = true;
+  j["clog_time"] = 0.25;
+  j["below_at_clog"] = 11;
+  j["flow_resumed"] = true;
+  j["ended_at_time_limit"] = true;
+  j["opening_pairs"] = std::vector<std::pair<int, int>>{{0, 1}, {2, 5}};
+  j["t"] = std::vector<double>{0.1, 0.2};
+  j["below"] = std::vector<double>{3, 11};
+  j["above"] = std::vector<double>{20, 19};
+  ASSERT_EQ(j.size(), nlohmann::json::parse(a.state_json()).size()) << "a field of the state is not set above";
+  DrainingProtocol b(*scene, c.draining());
+  b.restore_state(j.dump());
+  EXPECT_EQ(nlohmann::json::parse(b.state_json()), j);
+  EXPECT_TRUE(b.flow_resumed());
+  EXPECT_TRUE(b.ended_at_time_limit());
+  EXPECT_EQ(b.clog_detected_time(), 0.25);
+}
+
 }  // namespace
 }  // namespace polygran
 
@@ -96,6 +132,16 @@ TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
     }
   }
   EXPECT_GT(compared, 30);
+  // The frame reads back as the state it was written from: centres,
+  // velocities and radii to the bit (Float64 arrays).
+  const FrameSnapshot snapshot = read_frame(dir, run.series().frame_count() - 1);
+  const Particles& p = run.world().particles();
+  ASSERT_EQ(static_cast<int>(snapshot.position.size()), p.size());
+  for (int k = 0; k < p.size(); ++k) {
+    EXPECT_EQ(snapshot.position[k], p.position[k]) << "particle " << k;
+    EXPECT_EQ(snapshot.velocity[k], p.velocity[k]) << "particle " << k;
+    EXPECT_EQ(snapshot.radius[k], p.radius[k]) << "particle " << k;
+  }
   // Frame 0 shows the filling before the stopper was removed: no heaps.
   const analysis::MetricList first = analyze_frame(run, 0);
   for (const auto& x : first) {
@@ -156,12 +202,15 @@ const nlohmann::json& value_of(const analysis::MetricList& m, const std::string&
 }
 
 // The metrics of a run of `c` to its end, in a scratch folder removed after.
-analysis::MetricList metrics_of_finished_run(const Config& c, const std::string& name) {
+// The run's metrics; with `last_frame`, also `analyze --frame`'s of its last frame.
+analysis::MetricList metrics_of_finished_run(const Config& c, const std::string& name,
+                                             analysis::MetricList* last_frame = nullptr) {
   const auto dir = std::filesystem::temp_directory_path() / ("polygran_" + name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   polygran::Run run = polygran::Run::start(c, dir);
   EXPECT_EQ(run.advance(), polygran::Run::Stop::finished);
   analysis::MetricList m = analyze_run(run);
+  if (last_frame) *last_frame = analyze_frame(run, run.series().frame_count() - 1);
   std::filesystem::remove_all(dir);
   return m;
 }
@@ -189,14 +238,18 @@ TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
 // outlines: no heaps (Eq. 0.2 would give the full box some 60-70 deg), and
 // the clog is reported.
 TEST(FrameAnalysis, ACraterThatClogsBeforeAnyGrainLeftHasNoHeaps) {
+  analysis::MetricList frame;
   const analysis::MetricList m = metrics_of_finished_run(
       tiny_crater({"law.k_coh=2e5", "crater.outlet_width=3", "protocol.clog_time=0.03", "output.figures=false"}),
-      "clogged_at_once");
+      "clogged_at_once", &frame);
   ASSERT_FALSE(value_of(m, "stopper_opened_at").is_null());
   ASSERT_EQ(value_of(m, "discharged"), 0.0);
   EXPECT_EQ(value_of(m, "clog_detected"), true);
-  for (const char* name : {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_AB", "raggedness_rms_AB"})
+  for (const char* name : {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_AB", "raggedness_rms_AB"}) {
     EXPECT_TRUE(value_of(m, name).is_null()) << name << " = " << value_of(m, name);
+    // The same state measured from its frame's files (`analyze --frame`).
+    EXPECT_TRUE(value_of(frame, name).is_null()) << "frame: " << name << " = " << value_of(frame, name);
+  }
 }
 
 // A hopper's run ends once every grain has left through the outlet: its

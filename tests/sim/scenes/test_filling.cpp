@@ -108,6 +108,54 @@ TEST_P(Filling, RowsFormLayersOfRowsPerLayerRows) {
   }
 }
 
+// The geometry the analysis measures with is the one the walls were built
+// with: the outlet is the stopper's span, outlet_width diameters wide, its top
+// the floor, centred in the box (a crater) or on x = 0 (a hopper).
+TEST_P(Filling, TheOutletOfTheGeometryIsTheStoppersSpan) {
+  const FillingCase& c = GetParam();
+  World world;
+  const CraterScene scene = build(world, c, 4);
+  const analysis::CraterGeometry& g = scene.geometry;
+  ASSERT_GE(scene.stopper, 0);
+  const Wall& stopper = world.walls()[static_cast<std::size_t>(scene.stopper)];
+  double lo = INFINITY, hi = -INFINITY, top = -INFINITY;
+  for (const Vec2& x : stopper.corners) {
+    lo = std::min(lo, x.x());
+    hi = std::max(hi, x.x());
+    top = std::max(top, x.y());
+  }
+  const double d = scene.diameter, tol = 1e-12 * d;
+  EXPECT_NEAR(g.x_outlet_left, lo, tol);
+  EXPECT_NEAR(g.x_outlet_right, hi, tol);
+  EXPECT_NEAR(g.y_floor, top, tol);
+  EXPECT_NEAR(g.x_outlet_right - g.x_outlet_left, c.outlet_width * d, tol);
+  const double centre = c.hopper ? 0.0 : 0.5 * 16.0 * d;
+  EXPECT_NEAR(0.5 * (g.x_outlet_left + g.x_outlet_right), centre, tol);
+}
+
+// Polydisperse radii are uniform in [(1 - p) r, (1 + p) r] (the paper's
+// [0.75 r, 1.25 r] for p = 0.25): over a filling of hundreds the extremes come
+// within 5% of the range's ends and the mean within 3% of r.
+TEST(Filling, PolydisperseRadiiSpanTheWholeRange) {
+  World world;
+  const CraterScene scene = build(world, FillingCase{"crater", false, 15, 0.25, 6.0, 0.0}, 4);
+  const Particles& p = world.particles();
+  ASSERT_GE(p.size(), 100);
+  const double r = 0.5 * scene.diameter;
+  double smallest = INFINITY, largest = 0.0, mean = 0.0;
+  for (int k = 0; k < p.size(); ++k) {
+    smallest = std::min(smallest, p.radius[k]);
+    largest = std::max(largest, p.radius[k]);
+    mean += p.radius[k];
+  }
+  mean /= p.size();
+  EXPECT_GE(smallest, 0.75 * r * (1.0 - 1e-12));
+  EXPECT_LE(largest, 1.25 * r * (1.0 + 1e-12));
+  EXPECT_LT(smallest, 0.775 * r);
+  EXPECT_GT(largest, 1.225 * r);
+  EXPECT_NEAR(mean, r, 0.03 * r);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Scenes, Filling,
     ::testing::Values(FillingCase{"crater_15gons", false, 15, 0.0, 6.0, 0.0},
