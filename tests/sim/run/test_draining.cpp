@@ -73,6 +73,54 @@ TEST(Draining, StateRoundTripsExactly) {
   EXPECT_EQ(b.phase(), a.phase());
 }
 
+// The unclogging test (paper Fig. 8): after k_coh = 0 the flow counts as
+// resumed once protocol.unclog_particles more grains (3 by default) are below
+// the floor than at the clog, and the outlet as still clogged once twice
+// protocol.clog_time (0.1 s) has passed without. The protocol is put into the
+// unclogging phase through its state, at a look at t = 0 of a filling at rest
+// with no grain below the floor: the count at the clog and the clog's time
+// are set relative to that (below_at_clog = -k: k grains have left since; a
+// clog at -s: s seconds ago).
+struct UnclogCase {
+  const char* name;
+  int left_since;        // grains below the floor now, less those at the clog
+  double since_clog;     // s
+  bool resumed, done;
+};
+
+void PrintTo(const UnclogCase& c, std::ostream* os) { *os << c.name; }
+
+class UnclogVerdict : public ::testing::TestWithParam<UnclogCase> {};
+
+TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogTime) {
+  const UnclogCase& u = GetParam();
+  const Config c = tiny_crater({"protocol.unclog=true"});
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  DrainingProtocol p(*scene, c.draining());
+  nlohmann::json j = nlohmann::json::parse(p.state_json());
+  j["phase"] = static_cast<int>(DrainPhase::unclogging);
+  j["next_check"] = 0.0;
+  j["last_outflow_time"] = -u.since_clog;
+  j["opening_time"] = -1.0;
+  j["clog_time"] = -u.since_clog;
+  j["below_at_clog"] = -u.left_since;
+  p.restore_state(j.dump());
+  p.after_step(w);
+  ASSERT_EQ(p.below(), 0);  // the look counted the filling: nothing below the floor
+  EXPECT_EQ(p.flow_resumed(), u.resumed);
+  EXPECT_EQ(p.done(), u.done);
+  if (u.done) EXPECT_EQ(p.outcome(), DrainOutcome::still_clogged);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, UnclogVerdict,
+    ::testing::Values(UnclogCase{"ThreeGrainsLeftIsResumed", 3, 0.05, true, false},
+                      UnclogCase{"TwoGrainsLeftIsNot", 2, 0.05, false, false},
+                      UnclogCase{"StillWaitingAfterOneAndAHalfClogTimes", 0, 0.15, false, false},
+                      UnclogCase{"StillCloggedAfterTwoClogTimes", 0, 0.2, false, true}),
+    [](const ::testing::TestParamInfo<UnclogCase>& i) { return std::string(i.param.name); });
+
 // Every field of the state is restored, not only those a settling run has
 // set: a state in the unclogging phase whose flow resumed, each field given a
 // value other than its default, reads back to the same text.
