@@ -64,10 +64,8 @@ std::string read(const fs::path& p) {
 
 // `polygran run cfg --out out [extra...]` started in the background, its
 // stdout to `stdout_file` (stderr discarded); -1 if it could not be started.
-pid_t spawn_run(const fs::path& cfg, const fs::path& out, const fs::path& stdout_file = "/dev/null",
-                const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {POLYGRAN_EXE, "run", cfg.string(), "--out", out.string()};
-  args.insert(args.end(), extra.begin(), extra.end());
+pid_t spawn_polygran(std::vector<std::string> args, const fs::path& stdout_file = "/dev/null") {
+  args.insert(args.begin(), POLYGRAN_EXE);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -79,6 +77,13 @@ pid_t spawn_run(const fs::path& cfg, const fs::path& out, const fs::path& stdout
   if (posix_spawn(&pid, POLYGRAN_EXE, &actions, nullptr, argv.data(), environ) != 0) pid = -1;
   posix_spawn_file_actions_destroy(&actions);
   return pid;
+}
+
+pid_t spawn_run(const fs::path& cfg, const fs::path& out, const fs::path& stdout_file = "/dev/null",
+                const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"run", cfg.string(), "--out", out.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return spawn_polygran(args, stdout_file);
 }
 
 // A tiny crater that drains in a few seconds of wall time.
@@ -518,6 +523,45 @@ TEST(Cli, AnalyzeMeasuresWithTheAnalysisKeysOfTheRunFolder) {
   EXPECT_EQ(metric("floor_threshold"), 1.0);
   EXPECT_LE(metric("bin_width_A"), 0.25);
   EXPECT_GT(metric("bin_width_A"), 0.2);
+}
+
+// A sweep interrupted in its first run (one run at a time) exits with 130
+// and writes a table whose status column tells the interrupted run from the
+// ones it never started.
+TEST(Cli, AnInterruptedSweepMarksTheRunsItNeverStarted) {
+  const fs::path cfg = write_config("tiny_sweep_interrupted", kTiny);
+  const fs::path out = scratch("sweep_interrupted");
+  const pid_t pid = spawn_polygran({"sweep", cfg.string(), "--vary", "law.k_coh=0,1e3,2e3", "--out", out.string(),
+                                    "--parallel", "1"});
+  ASSERT_GT(pid, 0);
+  for (int k = 0; k < 600 && !fs::exists(out / "law.k_coh=0" / "frames" / "particles_000002.vtp"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130);
+  std::istringstream table(read(out / "sweep.csv"));
+  std::string header, row;
+  std::getline(table, header);
+  auto column = [](const std::string& line, int index) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (int k = 0; k <= index && std::getline(cells, cell, ','); ++k) {
+    }
+    return cell;
+  };
+  int status_column = -1;
+  {
+    std::istringstream names(header);
+    std::string name;
+    for (int k = 0; std::getline(names, name, ','); ++k)
+      if (name == "status") status_column = k;
+  }
+  ASSERT_GE(status_column, 0) << header;
+  std::vector<std::string> statuses;
+  while (std::getline(table, row)) statuses.push_back(column(row, status_column));
+  EXPECT_EQ(statuses, (std::vector<std::string>{"interrupted", "not started", "not started"}));
 }
 
 TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
