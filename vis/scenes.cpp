@@ -79,17 +79,17 @@ void grow(Rect& r, bool& any, const double b[6]) {
   r.ymax = std::max(r.ymax, b[3]);
 }
 
-// The particle diameter the outlines are drawn to scale with; without
-// particles (walls alone) a hundredth of the view, which only sizes lines:
-// the scale bar is then left out (has_diameter), as there is no d to show.
-double diameter_for(const FrameData& frame, const Rect& view) {
-  const double d = mean_diameter(frame);
-  return std::isfinite(d) && d > 0 ? d : 0.01 * std::max(view.width(), view.height());
-}
-
+// Whether the frame has particles, hence a diameter d for the scale bar.
 bool has_diameter(const FrameData& frame) {
   const double d = mean_diameter(frame);
   return std::isfinite(d) && d > 0;
+}
+
+// The particle diameter the outlines are drawn to scale with; without
+// particles (walls alone) a hundredth of the view, which only sizes lines:
+// the scale bar is then left out, as there is no d to show.
+double diameter_for(const FrameData& frame, const Rect& view) {
+  return has_diameter(frame) ? mean_diameter(frame) : 0.01 * std::max(view.width(), view.height());
 }
 
 Rect resolve_view(const FrameData& frame, const FigureOptions& o) {

@@ -12,7 +12,7 @@
 //    sum_k w s_k = base^2 / 2, so the residual has zero mean exactly. The
 //    line ends at height 0 at the toe: a straight slope that ends h_0 above
 //    the floor (at the outlet's edge, where the material reaches it) leaves
-//    a ramp from -h_0 / 2 to +h_0 / 2 whose spectrum falls as 1 / m^2 over
+//    a ramp from -h_0 to +h_0 (rms h_0 / sqrt 3) whose spectrum falls as 1 / m^2 over
 //    every mode, roughness of no grain.
 //  * least_squares: r_k = h_k - (a + b s_k), the line fitted to the N
 //    points (s_k, h_k): any straight outline, wherever it ends, and the
