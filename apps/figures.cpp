@@ -12,6 +12,7 @@
 #include "exit_codes.h"
 #include "io/interrupt.h"
 #include "run/analyze.h"
+#include "run/config.h"
 #include "run/runner.h"
 #include "vis/polygran_vis.h"
 
@@ -225,14 +226,32 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir, int width)
     save(vis::plot_persistence(sweep, c, o), "fig11_persistence.png");
   }
   std::vector<vis::LabelledTable> spectra, outflows;
+  // The line each run's raggedness residual was taken about
+  // (analysis.slope_reference): the spectra of the two differ by the
+  // artefact ramp of docs/metrics.md, so the plot says which it shows.
+  std::vector<std::string> references;
   const std::vector<std::string> runs = sweep.strings("run");
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const fs::path dir = sweep_dir / runs[r];
     const std::string& label = axis.run_labels[r];
-    if (fs::exists(dir / "spectrum.csv")) spectra.push_back({label, vis::read_csv(dir / "spectrum.csv")});
+    if (fs::exists(dir / "spectrum.csv")) {
+      spectra.push_back({label, vis::read_csv(dir / "spectrum.csv")});
+      references.push_back(load_config((dir / "config.toml").string()).text("analysis.slope_reference"));
+    }
     if (fs::exists(dir / "outflow.csv")) outflows.push_back({label, vis::read_csv(dir / "outflow.csv")});
   }
-  if (!spectra.empty()) save(vis::plot_spectra(spectra, "wavenumber", "power_AB", sized), "fig10_spectra.png");
+  if (!spectra.empty()) {
+    auto about = [](const std::string& reference) {
+      return reference == "least_squares" ? std::string("about the least-squares line")
+                                          : std::string("about the equal-area slope");
+    };
+    vis::PlotOptions titled = sized;
+    if (std::all_of(references.begin(), references.end(), [&](const std::string& r) { return r == references[0]; }))
+      titled.title = "Power spectrum of the heap outline (A, B) " + about(references[0]);
+    else
+      for (std::size_t r = 0; r < spectra.size(); ++r) spectra[r].label += ", " + about(references[r]);
+    save(vis::plot_spectra(spectra, "wavenumber", "power_AB", titled), "fig10_spectra.png");
+  }
   if (!outflows.empty()) save(vis::plot_outflow(outflows, "t", {"below"}, sized), "outflow.png");
   return written;
 }

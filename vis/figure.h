@@ -107,8 +107,11 @@ struct FigureOptions {
   std::string colorbar_title;
   bool colorbar = true;
 
-  // Force chains: the widest line (force = force_reference, default the
-  // largest in the frame) is max_chain_width_d particle diameters wide.
+  // Force chains: the line of a net normal force of magnitude
+  // force_reference (default the largest in the frame) is max_chain_width_d
+  // particle diameters wide; a force above 4 force_reference is drawn 4 times
+  // as wide (a chosen reference far below the frame's forces would otherwise
+  // cover the particles).
   double force_reference = 0;
   double max_chain_width_d = 0.4;
 };

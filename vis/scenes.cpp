@@ -421,9 +421,13 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
   const Rect view = resolve_view(frame, o);
   const double d = diameter_for(frame, view);
 
-  // Segments and forces.
+  // Segments and net normal forces. Under cohesion the normal force of a
+  // contact is its repulsion minus the cohesive pull k_coh l, and it can pull
+  // (an overhang, an arch over the outlet): a figure of the repulsion alone
+  // would show every contact of a cohesive heap pressed.
   struct Chain {
-    double ax, ay, bx, by, force;
+    double ax, ay, bx, by;
+    double force;  // net normal force (N): > 0 compression, < 0 tension
   };
   std::vector<Chain> chains;
   vtkPolyData* contacts = frame.contacts;
@@ -438,17 +442,20 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
     }
     vtkDataArray* ai = cell_array(contacts, "i");
     vtkDataArray* aj = cell_array(contacts, "j");
-    vtkDataArray* fn = cell_array(contacts, "normal_force");
     // The widths are the forces: without them a figure of equal lines would
-    // pass for one of equal forces.
-    if (fn == nullptr)
-      throw std::invalid_argument("render_force_chains: the contacts of frame " + std::to_string(frame.frame) +
-                                  " have no cell array 'normal_force'; expected the contacts of "
-                                  "docs/output-format.md");
+    // pass for one of equal forces, without the cohesive part one of
+    // compression only.
+    for (const char* name : {"normal_force", "cohesive_force"})
+      if (cell_array(contacts, name) == nullptr)
+        throw std::invalid_argument("render_force_chains: the contacts of frame " + std::to_string(frame.frame) +
+                                    " have no cell array '" + name + "'; expected the contacts of "
+                                    "docs/output-format.md");
+    vtkDataArray* fn = cell_array(contacts, "normal_force");
+    vtkDataArray* fc = cell_array(contacts, "cohesive_force");
     vtkNew<vtkIdList> pts;
     for (vtkIdType c = 0; c < contacts->GetNumberOfCells(); ++c) {
-      const double f = fn->GetComponent(c, 0);
-      if (!(f > 0)) continue;
+      const double f = fn->GetComponent(c, 0) - fc->GetComponent(c, 0);
+      if (!(f != 0) || !std::isfinite(f)) continue;
       contacts->GetCellPoints(c, pts);
       if (pts->GetNumberOfIds() < 1) continue;
       double s1[3], s2[3];
@@ -472,12 +479,17 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
     }
   }
   double f_max = 0;
-  for (const Chain& c : chains) f_max = std::max(f_max, c.force);
+  bool tension = false;
+  for (const Chain& c : chains) {
+    f_max = std::max(f_max, std::abs(c.force));
+    tension = tension || c.force < 0;
+  }
   const double f_ref = o.force_reference > 0 ? o.force_reference : f_max;
 
   const std::string what = std::string("force chains: line width ") + (detail::unicode_text() ? "∝" : "~") +
-                           " normal force (" + detail::format_number(o.max_chain_width_d, 2) + " d = " +
-                           detail::format_number(f_ref, 3) + " N)";
+                           " net normal force (" + detail::format_number(o.max_chain_width_d, 2) + " d = " +
+                           detail::format_number(f_ref, 3) + " N)" +
+                           (tension ? "  |  compression dark, tension vermillion" : "");
   SceneFigure fig(o, single_layout(view, o, false, caption_for(frame, o, what)));
   add_walls(fig, 0, frame, o);
   if (has_cells(frame.particles)) {
@@ -486,25 +498,31 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
     add_particles(fig, 0, frame.particles, grey, o, d, Rgb::hex("#B0B0B0"));
   }
   if (!chains.empty() && f_ref > 0) {
-    vtkNew<vtkPolyData> ribbons;
-    vtkNew<vtkPoints> points;
-    vtkNew<vtkCellArray> polys;
-    const double w_max = o.max_chain_width_d * d;
-    for (const Chain& c : chains) {
-      const double dx = c.bx - c.ax, dy = c.by - c.ay;
-      const double len = std::hypot(dx, dy);
-      if (!(len > 0)) continue;
-      const double half = 0.5 * w_max * std::min(c.force / f_ref, 4.0);
-      const double nx = -dy / len * half, ny = dx / len * half;
-      const vtkIdType ids[4] = {points->InsertNextPoint(c.ax + nx, c.ay + ny, 0.01),
-                                points->InsertNextPoint(c.ax - nx, c.ay - ny, 0.01),
-                                points->InsertNextPoint(c.bx - nx, c.by - ny, 0.01),
-                                points->InsertNextPoint(c.bx + nx, c.by + ny, 0.01)};
-      polys->InsertNextCell(4, ids);
+    // One ribbon set per sign, each one flat colour.
+    for (const bool pulled : {false, true}) {
+      vtkNew<vtkPolyData> ribbons;
+      vtkNew<vtkPoints> points;
+      vtkNew<vtkCellArray> polys;
+      const double w_max = o.max_chain_width_d * d;
+      for (const Chain& c : chains) {
+        if ((c.force < 0) != pulled) continue;
+        const double dx = c.bx - c.ax, dy = c.by - c.ay;
+        const double len = std::hypot(dx, dy);
+        if (!(len > 0)) continue;
+        const double half = 0.5 * w_max * std::min(std::abs(c.force) / f_ref, 4.0);
+        const double nx = -dy / len * half, ny = dx / len * half;
+        const vtkIdType ids[4] = {points->InsertNextPoint(c.ax + nx, c.ay + ny, 0.01),
+                                  points->InsertNextPoint(c.ax - nx, c.ay - ny, 0.01),
+                                  points->InsertNextPoint(c.bx - nx, c.by - ny, 0.01),
+                                  points->InsertNextPoint(c.bx + nx, c.by + ny, 0.01)};
+        polys->InsertNextCell(4, ids);
+      }
+      if (polys->GetNumberOfCells() == 0) continue;
+      ribbons->SetPoints(points);
+      ribbons->SetPolys(polys);
+      fig.scene(0)->AddActor(
+          detail::make_flat_actor(ribbons, nullptr, pulled ? palette::vermillion : palette::text));
     }
-    ribbons->SetPoints(points);
-    ribbons->SetPolys(polys);
-    fig.scene(0)->AddActor(detail::make_flat_actor(ribbons, nullptr, palette::text));
   }
   if (o.scale_bar && has_diameter(frame)) fig.add_scale_bar(d);
   return fig.finish();

@@ -42,8 +42,11 @@ Figure render_field(const FrameData& frame, const std::string& array,
 
 // The contact network as force chains: a segment between the centres of the
 // two particles in contact (to the contact point for a wall contact), its
-// width proportional to normal_force (FigureOptions::max_chain_width_d at
-// force_reference), over the particles in light grey.
+// width proportional to the magnitude of the net normal force, normal_force -
+// cohesive_force (FigureOptions::max_chain_width_d at force_reference), over
+// the particles in light grey: dark where the contact presses, vermillion
+// where cohesion outweighs the repulsion and it pulls. Throws
+// std::invalid_argument if the contacts lack either array.
 Figure render_force_chains(const FrameData& frame, const FigureOptions& options = {});
 
 // The outlet with a clogged arch (left) and the same outlet after cohesion

@@ -132,7 +132,7 @@ vtkSmartPointer<vtkPolyData> make_contacts(const std::vector<Contact>& contacts)
     ai->InsertNextValue(c.i);
     aj->InsertNextValue(c.j);
     fn->InsertNextValue(c.normal_force);
-    fc->InsertNextValue(0);
+    fc->InsertNextValue(c.cohesive_force);
     len->InsertNextValue(std::hypot(c.s2x - c.s1x, c.s2y - c.s1y));
   }
   out->SetPoints(pts);

@@ -49,7 +49,8 @@ vtkSmartPointer<vtkPolyData> make_wall_quads(const std::vector<std::array<double
 struct Contact {
   int i = 0, j = 0;  // particle ids; j = -1 - wall for a wall contact
   double s1x = 0, s1y = 0, s2x = 0, s2y = 0;
-  double normal_force = 0;
+  double normal_force = 0;    // N, repulsive
+  double cohesive_force = 0;  // N, attractive
 };
 vtkSmartPointer<vtkPolyData> make_contacts(const std::vector<Contact>& contacts);
 

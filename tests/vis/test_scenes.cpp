@@ -467,17 +467,76 @@ TEST(ForceChains, WidthIsProportionalToNormalForce) {
   EXPECT_NEAR(w2 / w1, 2.0, 0.25);
 }
 
-TEST(ForceChains, ContactsWithoutNormalForcesAreRefusedNamingTheArray) {
+// Pixels of colour c in the column at x = 0 around height y (between the
+// two particles of a chain of two_chains).
+int chain_thickness(const Figure& fig, double y, const Rgb& c) {
+  const SceneView& v = fig.views.at(0);
+  const auto p = v.to_pixel(0, y);
+  int n = 0;
+  for (int j = static_cast<int>(p[1]) - 40; j <= static_cast<int>(p[1]) + 40; ++j)
+    if (close(fig.pixel(static_cast<int>(p[0]), j), c, 30)) ++n;
+  return n;
+}
+
+// Under cohesion the normal force is the repulsion minus the pull k_coh l:
+// the lower chain presses with 3 - 2 = 1 N, the upper pulls with 1 - 3 = -2 N.
+// The pull is drawn in vermillion at the width of 2 N (the largest
+// magnitude), the press dark at half of it, whichever particle is i.
+class ForceChainsOrder : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ForceChainsOrder, TensionIsDrawnInVermillionAtTheWidthOfItsPull) {
+  FrameData f = two_chains(0, 0);
+  const bool swapped = GetParam();
+  test::Contact press{0, 1, 0, -0.1e-3, 0, 0.1e-3, 3.0, 2.0};
+  test::Contact pull{2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 3.0};
+  if (swapped) {
+    std::swap(press.i, press.j);
+    std::swap(pull.i, pull.j);
+  }
+  f.contacts = test::make_contacts({press, pull});
+  f.k_coh = 1e5;
+  FigureOptions o = small(600);
+  o.multisamples = 0;
+  const Figure fig = render_force_chains(f, o);
+  const double widest = o.max_chain_width_d * 2 * kR * fig.views.at(0).pixels_per_metre;
+  EXPECT_NEAR(chain_thickness(fig, 6e-3, palette::vermillion), widest, 1.5);
+  EXPECT_EQ(chain_thickness(fig, 6e-3, palette::text), 0) << "the pulling contact drawn as pressed";
+  EXPECT_NEAR(chain_thickness(fig, 0, palette::text), widest / 2, 1.5);
+  EXPECT_EQ(chain_thickness(fig, 0, palette::vermillion), 0) << "the pressed contact drawn as pulling";
+}
+
+INSTANTIATE_TEST_SUITE_P(BothOrders, ForceChainsOrder, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "j_i" : "i_j"; });
+
+// A contact whose repulsion balances its cohesion exactly carries no net
+// normal force and draws no chain; the caption names tension only if one pulls.
+TEST(ForceChains, BalancedContactsDrawNothing) {
+  FrameData f = two_chains(0, 0);
+  f.contacts = test::make_contacts({{0, 1, 0, -0.1e-3, 0, 0.1e-3, 2.0, 2.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 0.0}});
+  FigureOptions o = small(600);
+  o.multisamples = 0;
+  const Figure fig = render_force_chains(f, o);
+  EXPECT_EQ(chain_thickness(fig, 0, palette::text) + chain_thickness(fig, 0, palette::vermillion), 0);
+  EXPECT_GT(chain_thickness(fig, 6e-3, palette::text), 0);
+}
+
+class ForceChainsArrays : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ForceChainsArrays, ContactsWithoutTheirForcesAreRefusedNamingTheArray) {
   FrameData f = two_chains(1.0, 2.0);
   f.frame = 7;
-  f.contacts->GetCellData()->RemoveArray("normal_force");
+  f.contacts->GetCellData()->RemoveArray(GetParam());
   try {
     render_force_chains(f, small());
-    FAIL() << "contacts without forces were drawn";
+    FAIL() << "contacts without " << GetParam() << " were drawn";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("frame 7 have no cell array 'normal_force'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::string("frame 7 have no cell array '") + GetParam() + "'"),
+              std::string::npos)
+        << e.what();
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Forces, ForceChainsArrays, ::testing::Values("normal_force", "cohesive_force"));
 
 TEST(ForceChains, FixedReferenceForceScalesWidths) {
   FigureOptions o = small(600);
@@ -494,7 +553,8 @@ TEST(ForceChains, FixedReferenceForceScalesWidths) {
 
 TEST(ForceChains, MatchesBaseline) {
   // A small triangular packing on a floor: contacts between touching
-  // neighbours, forces growing with depth, and to the floor.
+  // neighbours, repulsion growing with depth, and to the floor; under
+  // cohesion, so that the contacts near the top pull.
   std::vector<Particle> ps;
   const double h = std::sqrt(3.0) * kR;
   for (int row = 0; row < 7; ++row)
@@ -512,7 +572,8 @@ TEST(ForceChains, MatchesBaseline) {
       const double mx = 0.5 * (ps[a].x + ps[b].x), my = 0.5 * (ps[a].y + ps[b].y);
       const double depth = 7 * h - std::min(ps[a].y, ps[b].y);
       const double force = depth / h * (1.0 + 0.5 * std::sin(3.0 * static_cast<double>(a + 2 * b)));
-      cs.push_back({static_cast<int>(a), static_cast<int>(b), mx - 0.05e-3, my, mx + 0.05e-3, my, force});
+      // A cohesive pull of 1.5 N on every contact: the upper ones pull.
+      cs.push_back({static_cast<int>(a), static_cast<int>(b), mx - 0.05e-3, my, mx + 0.05e-3, my, force, 1.5});
     }
     if (ps[a].y < 1.01 * kR) cs.push_back({static_cast<int>(a), -1, ps[a].x - 0.1e-3, 0, ps[a].x + 0.1e-3, 0, 8.0});
   }

@@ -110,7 +110,9 @@ TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogT
   ASSERT_EQ(p.below(), 0);  // the look counted the filling: nothing below the floor
   EXPECT_EQ(p.flow_resumed(), u.resumed);
   EXPECT_EQ(p.done(), u.done);
-  if (u.done) EXPECT_EQ(p.outcome(), DrainOutcome::still_clogged);
+  if (u.done) {
+    EXPECT_EQ(p.outcome(), DrainOutcome::still_clogged);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
