@@ -279,6 +279,14 @@ int main(int argc, char** argv) {
           std::cerr << "\n";
           return kUsage;
         }
+        // A frame asked for with only whole-run figures would be ignored.
+        const bool whole_run_only = std::all_of(request.what.begin(), request.what.end(), [](const std::string& k) {
+          return k == "outflow" || k == "animation";
+        });
+        if (render_frame->count() > 0 && whole_run_only)
+          throw UsageError("render --frame " + std::to_string(request.frame) + " --what " + what +
+                           ": outflow and animation cover the whole run and take no --frame; --frame selects the "
+                           "frame of layers, crater, speed, contacts, kinetic_energy and force_chains");
         if (render_width->count() > 0) request.plot_width = request.animation_width = request.width;
         files = app::render_run_figures(dir, request);
       }

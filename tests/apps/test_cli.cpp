@@ -799,7 +799,8 @@ fs::path short_tiny_run(const std::string& name) {
 }
 
 // "all" draws every figure of a run but the animation, which is drawn when
-// asked for: its frames 960 px wide by default, --width wide when given.
+// asked for: its frames 960 px wide by default, --width wide when given,
+// never for one --frame.
 TEST(Cli, RenderDrawsTheAnimationOnlyWhenAskedFor) {
   if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
   const fs::path out = tiny_pile_run("pile_animation");
@@ -807,6 +808,12 @@ TEST(Cli, RenderDrawsTheAnimationOnlyWhenAskedFor) {
   const Result all = polygran("render " + quote(out.string()));
   ASSERT_EQ(all.exit_code, 0) << all.output;
   EXPECT_TRUE(fs::exists(out / "figures" / "layers.png"));
+  EXPECT_FALSE(fs::exists(out / "figures" / "frames"));
+  // The animation covers the whole run: a frame asked for with it alone
+  // would be ignored, and is refused.
+  const Result framed = polygran("render " + quote(out.string()) + " --what animation,outflow --frame 1");
+  EXPECT_EQ(framed.exit_code, 2) << framed.output;
+  EXPECT_NE(framed.output.find("cover the whole run and take no --frame"), std::string::npos) << framed.output;
   EXPECT_FALSE(fs::exists(out / "figures" / "frames"));
   const Result animation = polygran("render " + quote(out.string()) + " --what animation");
   ASSERT_EQ(animation.exit_code, 0) << animation.output;
