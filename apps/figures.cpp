@@ -247,7 +247,7 @@ std::vector<fs::path> render_sweep_figures(const fs::path& sweep_dir, int width)
     };
     vis::PlotOptions titled = sized;
     if (std::all_of(references.begin(), references.end(), [&](const std::string& r) { return r == references[0]; }))
-      titled.title = "Power spectrum of the heap outline (A, B) " + about(references[0]);
+      titled.title = std::string(vis::kSpectraTitle) + " " + about(references[0]);
     else
       for (std::size_t r = 0; r < spectra.size(); ++r) spectra[r].label += ", " + about(references[r]);
     save(vis::plot_spectra(spectra, "wavenumber", "power_AB", titled), "fig10_spectra.png");

@@ -4,8 +4,8 @@
 #
 #   bench/compare_builds.sh BUILD_A BUILD_B [FILTER]
 #
-# e.g. bench/compare_builds.sh build build-pgo (docs/performance.md, Profile
-# feedback). Runs BUILD_A's and BUILD_B's bench_step alternately, ROUNDS
+# e.g. main's build against a build of a change, or against other compiler
+# flags (docs/performance.md, Profile feedback). Runs BUILD_A's and BUILD_B's bench_step alternately, ROUNDS
 # rounds (default 3) of REPS repetitions (default 3) of MIN_TIME seconds
 # (default 1) each; prints each build's median particle-steps per second
 # over all its repetitions, and B / A. FILTER: a --benchmark_filter (default

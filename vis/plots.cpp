@@ -570,7 +570,7 @@ Figure plot_spectra(const std::vector<LabelledTable>& runs, const std::string& x
   }
   o.log_x = o.log_y = true;
   o.legend_corner = PlotOptions::Corner::BottomLeft;
-  if (o.title.empty()) o.title = "Power spectrum of the heap outline (A, B)";
+  if (o.title.empty()) o.title = kSpectraTitle;
   if (o.x_label.empty()) o.x_label = with_unit("wavenumber", x_unit.empty() ? "1/l" : x_unit);
   if (o.y_label.empty()) o.y_label = with_unit("power", y_unit);
   return plot_xy(series, o);

@@ -136,7 +136,9 @@ struct LabelledTable {
   Table table;
 };
 // Outline power spectra, log-log, one line per run (Fig. 10); columns of
-// sim/analysis's spectrum.csv by default. Wavenumber 0 is left out.
+// sim/analysis's spectrum.csv by default. Wavenumber 0 is left out. Titled
+// kSpectraTitle unless PlotOptions::title says otherwise.
+inline constexpr const char* kSpectraTitle = "Power spectrum of the heap outline (A, B)";
 Figure plot_spectra(const std::vector<LabelledTable>& runs, const std::string& x = "wavenumber",
                     const std::string& y = "power_AB", PlotOptions options = {});
 // Outflow against time, one line per run and column (outflow.csv: t[s],

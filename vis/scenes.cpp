@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
@@ -445,17 +446,17 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
     // The widths are the forces: without them a figure of equal lines would
     // pass for one of equal forces, without the cohesive part one of
     // compression only.
-    for (const char* name : {"normal_force", "cohesive_force"})
-      if (cell_array(contacts, name) == nullptr)
+    vtkDataArray* fn = cell_array(contacts, "normal_force");
+    vtkDataArray* fc = cell_array(contacts, "cohesive_force");
+    for (const auto& [name, array] : {std::pair{"normal_force", fn}, std::pair{"cohesive_force", fc}})
+      if (array == nullptr)
         throw std::invalid_argument("render_force_chains: the contacts of frame " + std::to_string(frame.frame) +
                                     " have no cell array '" + name + "'; expected the contacts of "
                                     "docs/output-format.md");
-    vtkDataArray* fn = cell_array(contacts, "normal_force");
-    vtkDataArray* fc = cell_array(contacts, "cohesive_force");
     vtkNew<vtkIdList> pts;
     for (vtkIdType c = 0; c < contacts->GetNumberOfCells(); ++c) {
       const double f = fn->GetComponent(c, 0) - fc->GetComponent(c, 0);
-      if (!(f != 0) || !std::isfinite(f)) continue;
+      if (f == 0 || !std::isfinite(f)) continue;
       contacts->GetCellPoints(c, pts);
       if (pts->GetNumberOfIds() < 1) continue;
       double s1[3], s2[3];
@@ -499,11 +500,11 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
   }
   if (!chains.empty() && f_ref > 0) {
     // One ribbon set per sign, each one flat colour.
+    const double w_max = o.max_chain_width_d * d;
     for (const bool pulled : {false, true}) {
       vtkNew<vtkPolyData> ribbons;
       vtkNew<vtkPoints> points;
       vtkNew<vtkCellArray> polys;
-      const double w_max = o.max_chain_width_d * d;
       for (const Chain& c : chains) {
         if ((c.force < 0) != pulled) continue;
         const double dx = c.bx - c.ax, dy = c.by - c.ay;

@@ -509,7 +509,7 @@ INSTANTIATE_TEST_SUITE_P(BothOrders, ForceChainsOrder, ::testing::Bool(),
                          [](const auto& info) { return info.param ? "j_i" : "i_j"; });
 
 // A contact whose repulsion balances its cohesion exactly carries no net
-// normal force and draws no chain; the caption names tension only if one pulls.
+// normal force and draws no chain; the other chain beside it still shows.
 TEST(ForceChains, BalancedContactsDrawNothing) {
   FrameData f = two_chains(0, 0);
   f.contacts = test::make_contacts({{0, 1, 0, -0.1e-3, 0, 0.1e-3, 2.0, 2.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 0.0}});
