@@ -135,20 +135,26 @@ int main(int argc, char** argv) {
       [](std::string& s) { return s.empty() ? std::string("expected a folder, found an empty name") : std::string(); },
       "FOLDER");
   run->add_option("--out", out_dir, "Run folder (default: runs/<config name>)")->check(non_empty);
-  run->add_option("--set", sets, "Override a key: --set law.k_coh=2e5 (repeatable)");
+  // One value per --set or --vary: a list option would otherwise take the
+  // configuration file after it (run --set law.k_coh=0 demo.toml) as a value.
+  run->add_option("--set", sets, "Override a key: --set law.k_coh=2e5 (repeatable)")->allow_extra_args(false);
 
   std::string resume_dir;
   CLI::App* resume = app.add_subcommand("resume", "Continue an interrupted run from its checkpoint");
   resume->add_option("dir", resume_dir, "Run folder")->required()->check(CLI::ExistingDirectory);
 
-  std::string sweep_config, sweep_out, vary;
-  std::vector<std::string> sweep_sets;
+  std::string sweep_config, sweep_out;
+  std::vector<std::string> varies, sweep_sets;
   int parallel_runs = 0;
   CLI::App* sweep = app.add_subcommand("sweep", "One run per value of a key, and one table of all metrics");
   sweep->add_option("config", sweep_config, "Configuration file (TOML)")->required()->check(CLI::ExistingFile);
-  sweep->add_option("--vary", vary, "key=v1,v2,... (one key per sweep), e.g. law.k_coh=0,1e5,2e5")->required();
+  // Taken as a list so that a second --vary is refused by name (CLI11 says
+  // only "At Most 1 required but received 2").
+  sweep->add_option("--vary", varies, "key=v1,v2,... (one key per sweep), e.g. law.k_coh=0,1e5,2e5")
+      ->required()
+      ->allow_extra_args(false);
   sweep->add_option("--out", sweep_out, "Sweep folder (default: runs/<config name>-sweep)")->check(non_empty);
-  sweep->add_option("--set", sweep_sets, "Override a key for every run (repeatable)");
+  sweep->add_option("--set", sweep_sets, "Override a key for every run (repeatable)")->allow_extra_args(false);
   sweep->add_option("--parallel", parallel_runs, "Runs side by side (default 0: the number of cores)")
       ->check(CLI::NonNegativeNumber);
 
@@ -219,7 +225,13 @@ int main(int argc, char** argv) {
       return finish(r, r.advance(progress_printer()));
     }
     if (*sweep) {
-      const SweepSpec spec = parse_vary(vary);
+      if (varies.size() > 1) {
+        std::string given;
+        for (const std::string& v : varies) given += " --vary " + v;
+        throw UsageError("sweep:" + given + ": a sweep varies one key; expected one --vary (a sweep of another "
+                         "key is a second sweep, each run's other keys set with --set)");
+      }
+      const SweepSpec spec = parse_vary(varies.front());
       if (sweep_out.empty()) sweep_out = (fs::path("runs") / (fs::path(sweep_config).stem().string() + "-sweep")).string();
       if (parallel_runs <= 0) parallel_runs = static_cast<int>(std::thread::hardware_concurrency());
       const std::size_t values = spec.values.size();

@@ -626,6 +626,15 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_NE(twice.exit_code, 0);
   EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
   EXPECT_FALSE(fs::exists(out2));
+  // One key per sweep: a second --vary is named, not taken for the first.
+  // (Options before the file: each --vary takes one value, not the file.)
+  const Result two_keys = polygran("sweep --vary law.k_coh=0,1e3 --vary law.mu=0.3,0.6 " + quote(cfg.string()) +
+                                   " --out " + quote(out2.string()));
+  EXPECT_EQ(two_keys.exit_code, 2) << two_keys.output;
+  EXPECT_NE(two_keys.output.find("--vary law.k_coh=0,1e3 --vary law.mu=0.3,0.6: a sweep varies one key"),
+            std::string::npos)
+      << two_keys.output;
+  EXPECT_FALSE(fs::exists(out2));
 }
 
 // The thread count asked for leaves no trace in the files: the checkpoint,
@@ -636,7 +645,8 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
 TEST(Cli, TheThreadCountLeavesNoTraceInTheFiles) {
   const fs::path cfg = write_config("tiny_threads", kTiny);
   const fs::path one = scratch("threads_1"), two = scratch("threads_2");
-  ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --set run.threads=1 --out " + quote(one.string())).exit_code, 0);
+  // (--set before the file: it takes one value, not the file as a second.)
+  ASSERT_EQ(polygran("run --set run.threads=1 " + quote(cfg.string()) + " --out " + quote(one.string())).exit_code, 0);
   ASSERT_EQ(polygran("run " + quote(cfg.string()) + " --set run.threads=2 --out " + quote(two.string())).exit_code, 0);
   for (const char* file : {"checkpoint.pgc", "series.pvd", "metrics.json", "frames/particles_000010.vtp"})
     EXPECT_EQ(read(one / file), read(two / file)) << file;
