@@ -75,8 +75,10 @@ inline double rough_atan2(double y, double x) {
 // (value 1) to x^2 = 1/2 (value pi / (2 sqrt 2) = 1 + 0.22144 / 2). Beyond 45
 // degrees a is bounded by rough_atan2 plus its error. The cone is widened by
 // kSlack against the error of alpha and the rounding of the world corners,
-// so the window may hold an edge more than needed, never one less. (c, s):
-// cosine and sine of the half-angle, c > 0.
+// so the window may hold an edge more than needed, never one less; the
+// slack also covers the rounding of (c, s) itself (some 1e-16 rad), which
+// the table search of other polygons is widened against instead (cone_window).
+// (c, s): cosine and sine of the half-angle, c > 1e-6.
 inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonView& p,
                                                                 double direction, double c,
                                                                 double s) {
@@ -98,8 +100,8 @@ inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonVie
 }
 
 // The edges of p that meet the cone of half-angle a about the unit vector u
-// at p's centre, given cw = cos a and sw = sin a (already widened against
-// rounding), cw > 1e-6. The corners of a convex polygon are ordered by polar
+// at p's centre, given c = cos a and s = sin a, or the whole polygon for a
+// cone of half the plane or more. The corners of a convex polygon are ordered by polar
 // angle about an interior point, so the edges spanning the cone form one
 // window: for a regular polygon it follows in closed form (regular_window);
 // otherwise the polar-angle table locates its first corner in O(log n), a
@@ -110,11 +112,17 @@ inline __attribute__((always_inline)) EdgeWindow regular_window(const PolygonVie
 // `direction`: the polar angle of u from rough_atan2 (used for regular
 // polygons only).
 inline __attribute__((always_inline)) EdgeWindow cone_window(const PolygonView& p, const Vec2& u,
-                                                             double direction, double cw,
-                                                             double sw) {
+                                                             double direction, double c,
+                                                             double s) {
   const int n = p.n;
+  if (!(c > 1e-6)) return {0, n, true};
   // (The closed form reduces the rotation by truncation to an integer.)
-  if (p.angle_step > 0.0 && std::abs(p.rotation) < 1e15) return regular_window(p, direction, cw, sw);
+  if (p.angle_step > 0.0 && std::abs(p.rotation) < 1e15) return regular_window(p, direction, c, s);
+  // The cone widened by 1e-9 rad against rounding (a first-order rotation):
+  // the search below decides by exact cross products, with no slack of its own.
+  constexpr double kPad = 1e-9;
+  const double cw = c - kPad * s, sw = s + kPad * c;
+  if (!(cw > 1e-6)) return {0, n, true};
   const Vec2 lo(cw * u.x() + sw * u.y(), cw * u.y() - sw * u.x());  // u turned by -a
   const Vec2 hi(cw * u.x() - sw * u.y(), cw * u.y() + sw * u.x());  // u turned by +a
   const Vec2& centre = p.centre;
@@ -158,19 +166,6 @@ inline __attribute__((always_inline)) EdgeWindow cone_window(const PolygonView& 
   return {first, last - first, false};
 }
 
-// Widens the cone (c, s) = (cos a, sin a) by 1e-9 rad against rounding (a
-// first-order rotation) and returns its window, or the whole polygon for a
-// cone of half the plane or more.
-inline __attribute__((always_inline)) EdgeWindow widened_cone_window(const PolygonView& p,
-                                                                     const Vec2& u,
-                                                                     double direction, double c,
-                                                                     double s) {
-  constexpr double kPad = 1e-9;
-  const double cw = c - kPad * s, sw = s + kPad * c;
-  if (!(cw > 1e-6)) return {0, p.n, true};
-  return cone_window(p, u, direction, cw, sw);
-}
-
 // The edges of p that can meet the lens D_p ∩ D_o of p's (padded) bounding
 // disk and the other polygon's, whose centre lies at distance `dist` in the
 // direction of the unit vector `u` from p's centre. The overlap lies in the
@@ -183,23 +178,25 @@ inline __attribute__((always_inline)) EdgeWindow widened_cone_window(const Polyg
 // ~sqrt(depth / r) radians instead of the ~60 degrees of the whole other disk.
 // When p's centre lies in the other disk (a particle on a long wall) the lens
 // holds it and the window is the whole polygon: facing_window then narrows it.
+// `heron` is what both windows share (see overlap()): sqrt of
+// (rp + ro - dist)(dist + ro - rp)(dist + rp - ro)(dist + rp + ro), four times
+// the area of the triangle of the two centres and an intersection point, so
+// that sin a = heron / (2 dist rp).
 inline __attribute__((always_inline)) EdgeWindow lens_window(const PolygonView& p, const Vec2& u,
                                                              double direction, double dist,
-                                                             double rp, double ro) {
+                                                             double rp, double ro, double heron) {
   if (dist <= ro) return {0, p.n, true};  // p's centre is in the lens: all edges
   double c, s;
   if (dist * dist - ro * ro <= rp * rp) {
     s = ro / dist;
     c = std::sqrt((1.0 - s) * (1.0 + s));
   } else {
-    // 1 -+ cos a as products of differences, free of cancellation.
+    // 1 - cos a as a product of differences, free of cancellation.
     const double inv_two = 0.5 / (dist * rp);
-    const double one_minus = (ro - dist + rp) * (ro + dist - rp) * inv_two;
-    const double one_plus = (dist + rp - ro) * (dist + rp + ro) * inv_two;
-    c = 1.0 - one_minus;
-    s = std::sqrt(std::max(0.0, one_minus * one_plus));
+    c = 1.0 - (ro - dist + rp) * (ro + dist - rp) * inv_two;
+    s = heron * inv_two;
   }
-  return widened_cone_window(p, u, direction, c, s);
+  return cone_window(p, u, direction, c, s);
 }
 
 // The point of the segment from a to a + ab nearest to x.
@@ -243,18 +240,27 @@ EdgeWindow facing_window(const PolygonView& p, const PolygonView& o, double rp) 
   const Vec2 u = (q - x) / dq;
   const double c = std::min(1.0, reach / rp);
   const double s = std::sqrt((1.0 - c) * (1.0 + c));
-  return widened_cone_window(p, u, rough_atan2(u.y(), u.x()), c, s);
+  return cone_window(p, u, rough_atan2(u.y(), u.x()), c, s);
 }
 
 // The window's corners relative to `origin` (local coordinates keep the
 // rounding at the scale of the contact, not of the world position):
-// out[0 .. count], with out[n] = out[0] for a full window.
-inline void load_corners(const PolygonView& p, const EdgeWindow& w, const Vec2& origin, Vec2* out) {
-  // Two straight runs: up to the end of the corner list, then from its start.
-  const int head = std::min(w.count + 1, p.n - w.first);
-  const Vec2* from = p.corners + w.first;
-  for (int e = 0; e < head; ++e) out[e] = from[e] - origin;
-  for (int e = head; e <= w.count; ++e) out[e] = p.corners[e - head] - origin;
+// corner[0 .. count], with corner[count] = corner[0] for a full window; its
+// edges edge[e] = corner[e + 1] - corner[e] and their tolerances
+// edge_tol[e] = tol2 |edge[e]|^2, in the same pass.
+inline void load_window(const PolygonView& p, const EdgeWindow& w, const Vec2& origin, double tol2,
+                        Vec2* corner, Vec2* edge, double* edge_tol) {
+  int k = w.first;
+  Vec2 prev = p.corners[k] - origin;
+  corner[0] = prev;
+  for (int e = 0; e < w.count; ++e) {
+    if (++k == p.n) k = 0;
+    const Vec2 next = p.corners[k] - origin;
+    corner[e + 1] = next;
+    edge[e] = next - prev;
+    edge_tol[e] = tol2 * edge[e].squaredNorm();
+    prev = next;
+  }
 }
 
 // Edges (window-local indices, < kMaxCorners) a point of the overlap lies on,
@@ -473,8 +479,12 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
 
   LocalFrame L;
   const double direction = rough_atan2(u.y(), u.x());  // of u; -u points the other way
-  L.wi = lens_window(pi, u, direction, dist, ri, rj);
-  L.wj = lens_window(pj, -u, direction + M_PI, dist, rj, ri);
+  // (The four factors are positive where a window uses them: the other
+  // centre outside each disk, lens_window's second case.)
+  const double heron =
+      std::sqrt(std::max(0.0, (ri + rj - dist) * (dist + rj - ri) * ((dist + ri - rj) * (dist + ri + rj))));
+  L.wi = lens_window(pi, u, direction, dist, ri, rj, heron);
+  L.wj = lens_window(pj, -u, direction + M_PI, dist, rj, ri, heron);
   if (L.wi.full) L.wi = facing_window(pi, pj, ri);
   if (L.wj.full) L.wj = facing_window(pj, pi, rj);
   const int ki = L.ki = L.wi.count, kj = L.kj = L.wj.count;
@@ -482,8 +492,6 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   L.rj = rj;
   // Local frame: the origin is the middle of the lens on the line of centres.
   L.origin = dist > 0.0 ? Vec2(pi.centre + (0.5 * (ri - rj + dist) * inv_dist) * d) : pi.centre;
-  load_corners(pi, L.wi, L.origin, L.P.data());
-  load_corners(pj, L.wj, L.origin, L.Q.data());
   L.ci = pi.centre - L.origin;
   L.cj = pj.centre - L.origin;
 
@@ -495,14 +503,8 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   L.scale = pi.radius + pj.radius;
   L.tol = 1e-11 * L.scale;
   L.tol2 = L.tol * L.tol;
-  for (int e = 0; e < ki; ++e) {
-    L.E[e] = L.P[e + 1] - L.P[e];
-    L.tol_e[e] = L.tol2 * L.E[e].squaredNorm();
-  }
-  for (int f = 0; f < kj; ++f) {
-    L.F[f] = L.Q[f + 1] - L.Q[f];
-    L.tol_f[f] = L.tol2 * L.F[f].squaredNorm();
-  }
+  load_window(pi, L.wi, L.origin, L.tol2, L.P.data(), L.E.data(), L.tol_e.data());
+  load_window(pj, L.wj, L.origin, L.tol2, L.Q.data(), L.F.data(), L.tol_f.data());
 
   // Crossings of the outlines. Every crossing lies in the lens, hence on edges
   // of both windows. s is the side of j's corner f with respect to i's edge e
