@@ -66,7 +66,7 @@ struct PolygonView {
 
 // Touching: an overlap whose area is at most 1e-15 (r_i + r_j)^2 (r the
 // bounding radii) is rounding noise of the area sum, not an overlap, and is
-// reported as separate: for two particles of 1 mm, 4e-21 m^2; for a particle
+// reported as separate: for two particles of 1 mm diameter, 1e-21 m^2; for a particle
 // against a floor 16 cm long, 6e-18 m^2: a corner of a 15-gon pressed in by
 // about a nanometre, a force below 1e-7 N at Y = 1e7 N/m.
 enum class OverlapStatus {
