@@ -478,7 +478,9 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   const Vec2 u = dist > 0.0 ? Vec2(inv_dist * d) : Vec2(1.0, 0.0);
 
   LocalFrame L;
-  const double direction = rough_atan2(u.y(), u.x());  // of u; -u points the other way
+  // (Of d rather than u: the same angle, and off the chain of the square root
+  // and the division that u waits for.)
+  const double direction = rough_atan2(d.y(), d.x());  // of u; -u points the other way
   // (The four factors are positive where a window uses them: the other
   // centre outside each disk, lens_window's second case.)
   const double heron =
