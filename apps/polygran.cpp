@@ -220,6 +220,9 @@ int main(int argc, char** argv) {
     if (*run) {
       const Config config = load_config(config_path, sets);
       if (out_dir.empty()) out_dir = (fs::path("runs") / fs::path(config_path).stem()).string();
+      if (fs::exists(fs::path(out_dir) / "sweep.csv"))
+        throw UsageError(out_dir + ": a sweep folder (it holds sweep.csv); expected a folder for one run, "
+                         "outside the sweep's (a sweep's runs are made by the sweep command)");
       Run r = Run::start(config, out_dir);
       std::cout << "run folder: " << out_dir << " (" << r.world().particles().size() << " particles)\n";
       return finish(r, r.advance(progress_printer()));

@@ -302,6 +302,7 @@ FreeBody read_body(const toml::table& t, const std::string& source, const std::s
   FreeBody b;
   const std::string at = where(source, t);
   bool has_points = false, has_polygon = false, has_centre = false;
+  std::string regular_key, regular_at;  // the first of centre, radius, angle given, and where
   int corners = 0;
   double radius = 0.0, angle = 0.0;
   Vec2 centre = Vec2::Zero();
@@ -317,6 +318,10 @@ FreeBody read_body(const toml::table& t, const std::string& source, const std::s
       std::string options;
       for (const auto& a : allowed) options += " " + a;
       throw ConfigError(here + ": unknown key '" + full + "'; expected one of:" + options);
+    }
+    if ((k == "centre" || k == "radius" || k == "angle") && regular_key.empty()) {
+      regular_key = full;
+      regular_at = here;
     }
     if (k == "points") {
       const toml::array* a = node.as_array();
@@ -357,6 +362,11 @@ FreeBody read_body(const toml::table& t, const std::string& source, const std::s
   if (has_points == has_polygon)
     throw ConfigError(at + ": a " + table +
                       " needs either points = [[x, y], ...] or corners, radius and centre");
+  // Given with points, they would be dropped unseen: points are the corners.
+  if (has_points && !regular_key.empty())
+    throw ConfigError(regular_at + ": key '" + regular_key + "' belongs to a " + table +
+                      " given by corners, radius and centre (angle); this one is given by points, its corners "
+                      "in the world frame; expected one form");
   if (has_polygon && !has_centre)
     throw ConfigError(at + ": a " + table + " given by corners and radius needs centre = [x, y] (m)");
   if (has_polygon) {
@@ -636,7 +646,8 @@ std::string config_reference_markdown() {
   os << "\n## [[free.particle]] and [[free.wall]]\n\n"
         "A free scene (`run.scene = \"free\"`) lists its bodies as arrays of tables. A particle is\n"
         "either `points = [[x, y], ...]` (counter-clockwise, convex, m) or a regular polygon\n"
-        "`corners`, `radius` (circumradius, m), `centre = [x, y]` and `angle` (rad, of corner 0);\n"
+        "`corners`, `radius` (circumradius, m), `centre = [x, y]` and `angle` (rad, of corner 0),\n"
+        "not both (points with any of `corners`, `radius`, `centre`, `angle` is refused);\n"
         "optional `velocity = [vx, vy]` (m/s), `angular_velocity` (rad/s), `density` (kg/m^2,\n"
         "default `particles.density`) and `layer`. A wall has `points` and an optional `name`.\n";
   return os.str();

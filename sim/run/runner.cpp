@@ -128,9 +128,7 @@ std::optional<CraterScene> build_scene(const Config& c, World& world) {
   }
 }
 
-Run Run::start(const Config& config, const fs::path& run_dir) {
-  // Before any file: a Ctrl-C from here on leaves a run that resumes.
-  install_interrupt_handlers();
+Run Run::prepare(const Config& config, const fs::path& run_dir) {
   Run r;
   r.config_ = config;
   r.run_dir_ = run_dir;
@@ -147,6 +145,15 @@ Run Run::start(const Config& config, const fs::path& run_dir) {
                            : ""));
   }
   r.experiment_ = make_experiment(config, r.crater_);
+  return r;
+}
+
+void Run::check_startable(const Config& config) { prepare(config, fs::path()); }
+
+Run Run::start(const Config& config, const fs::path& run_dir) {
+  // Before any file: a Ctrl-C from here on leaves a run that resumes.
+  install_interrupt_handlers();
+  Run r = prepare(config, run_dir);
   // A start that was killed between its first frame and its first
   // checkpoint (a fraction of a second) left what nothing can resume: this
   // start replaces it. Any other series is a run's.
@@ -274,6 +281,7 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
                           (run_dir / "config.toml").string() + " --out " + run_dir.string() + "'");
   const std::string state = load_checkpoint(run_dir / "checkpoint.pgc", *r.world_);
   nlohmann::json j;
+  int frames = 0;
   try {
     j = nlohmann::json::parse(state);
     if (j.contains("config")) check_unchanged(j.at("config").get<std::string>(), r.config_, run_dir);
@@ -281,14 +289,25 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
     r.experiment_ = make_experiment(r.config_, r.crater_);
     r.experiment_->restore_state(j.at("experiment").get<std::string>());
     r.next_frame_time_ = j.at("next_frame_time").get<double>();
+    frames = j.at("frames").get<int>();
   } catch (const nlohmann::json::exception& e) {
     throw CheckpointError((run_dir / "checkpoint.pgc").string() +
                           ": the run state is not what this version writes (" + e.what() + ")");
   }
+  // A run cannot go back: with a limit below the time it has reached it
+  // would take no step and end on a state it has not evaluated.
+  const double max_time = r.config_.real("run.max_time"), t = r.world_->time();
+  if (!for_reading && !r.experiment_->done() && !reached(max_time, t, r.world_->settings().dt)) {
+    std::ostringstream m;
+    m << (run_dir / "config.toml").string() << ": run.max_time = " << max_time
+      << " s is below the time the run has reached, t = " << t
+      << " s; expected at least t (the run continues from there), or a new run with the shorter limit";
+    throw ConfigError(m.str());
+  }
   const VtkSeriesOptions options = series_options(r.config_);
   r.series_ = std::make_unique<VtkSeries>(
       for_reading ? VtkSeries::open(run_dir, options)
-                  : VtkSeries::resume(run_dir, j.at("frames").get<int>(), options));
+                  : VtkSeries::resume(run_dir, frames, options));
   return r;
 }
 

@@ -52,6 +52,10 @@ class Run {
   // run_dir was made with `config` in every key but run.threads and output.*
   // (a sweep run again continues or keeps only its own runs).
   static void check_made_with(const Config& config, const std::filesystem::path& run_dir);
+  // Throws ConfigError where start would, before its first file: builds the
+  // scene and evaluates its first forces, then discards them (a sweep checks
+  // every value so before its first run).
+  static void check_startable(const Config& config);
   // The same state, for reading (analyze, render): the series as it lies on
   // disk, every listed frame kept (resume drops the frames written after the
   // checkpoint, which a killed run may have). Such a run cannot advance.
@@ -76,6 +80,8 @@ class Run {
  private:
   Run() = default;
   static Run load(const std::filesystem::path& run_dir, bool for_reading);
+  // start's work before any file: the scene, its first forces, the experiment.
+  static Run prepare(const Config& config, const std::filesystem::path& run_dir);
   std::string run_state() const;
   void write_frame();
 

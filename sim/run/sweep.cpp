@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <type_traits>
+#include <variant>
 
 #include "io/atomic_file.h"
 #include "io/interrupt.h"
@@ -79,10 +80,7 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const SweepRun& run = runs[r];
     os << key << "=" << run.value << "," << run.dir.filename().string() << ",";
-    char* end = nullptr;
-    const double value = std::strtod(run.value.c_str(), &end);
-    if (run.value == "true" || run.value == "false") os << (run.value == "true" ? 1 : 0);  // as metric flags
-    else if (end != run.value.c_str() && *end == '\0' && std::isfinite(value)) os << value;
+    if (std::isfinite(run.number)) os << run.number;
     else os << "nan";
     // A failed run's row is nan throughout; its status tells it from a run
     // whose quantities were not measurable (null in its metrics.json).
@@ -110,6 +108,15 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
   // Every configuration first: a rejected value writes nothing.
   std::vector<Config> configs;
   SweepResult result;
+  // A --set of the varied key would be overruled by every value, unseen.
+  for (const std::string& o : overrides) {
+    std::string key = o.substr(0, o.find('='));
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key == spec.key)
+      throw ConfigError("--set " + o + ": sets the key the sweep varies (--vary " + spec.key +
+                        "=...), whose values would overrule it; expected the key in one of the two");
+  }
   for (const std::string& v : spec.values) {
     configs.push_back(load_config(config_path, overrides, {spec.key + "=" + v}));
     for (std::size_t k = 0; k + 1 < configs.size(); ++k)
@@ -119,6 +126,16 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
     if (parallel_runs > 1) configs.back().values["run.threads"] = std::int64_t{1};
     SweepRun r;
     r.value = v;
+    // As the configuration read it (1_000 and 0x10 are TOML numbers too);
+    // flags as 0 / 1, as the metrics' flags are.
+    std::visit(
+        [&r](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, bool>) r.number = x ? 1.0 : 0.0;
+          else if constexpr (std::is_same_v<T, std::string>) r.number = NAN;
+          else r.number = static_cast<double>(x);
+        },
+        configs.back().values.at(spec.key));
     r.dir = out / sweep_run_name(spec.key, v);
     result.runs.push_back(r);
   }
@@ -133,8 +150,19 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
   // Runs of an earlier sweep continue only if they were made with these
   // settings. All are checked before anything is written, so that a refused
   // sweep leaves its folder as it was, table included.
-  for (std::size_t k = 0; k < configs.size(); ++k)
+  // A new run's scene is built once here too, so that a value the scene
+  // refuses (crater.collect_depth leaving no room, say) is refused before
+  // any run is spent.
+  for (std::size_t k = 0; k < configs.size(); ++k) {
     if (fs::exists(result.runs[k].dir / "checkpoint.pgc")) Run::check_made_with(configs[k], result.runs[k].dir);
+    else {
+      try {
+        Run::check_startable(configs[k]);
+      } catch (const ConfigError& e) {
+        throw ConfigError("--vary " + spec.key + "=" + spec.values[k] + ": " + e.what());
+      }
+    }
+  }
   fs::create_directories(out);
   install_interrupt_handlers();
   std::atomic<std::size_t> next{0};

@@ -8,6 +8,7 @@
 // metrics.json) are kept, interrupted ones resume from their checkpoints.
 #pragma once
 
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <functional>
@@ -28,7 +29,8 @@ struct SweepSpec {
 SweepSpec parse_vary(const std::string& argument);
 
 struct SweepRun {
-  std::string value;
+  std::string value;   // as given to --vary
+  double number = NAN;  // the value read: a number's, a flag's 0 / 1, a text key's nan
   std::filesystem::path dir;
   bool finished = false;
   std::string status;

@@ -488,6 +488,22 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   EXPECT_EQ(read(sweep / "law.k_coh=0" / "checkpoint.pgc"), read(straight / "checkpoint.pgc"))
       << "the sweep did not continue the interrupted run to its end";
 
+  // A limit lowered below the time the interrupted run has reached is
+  // refused by name (it would end on a state it never evaluated), and the
+  // folder is left as it was.
+  const fs::path shortened = scratch("broken_shortened");
+  fs::copy(broken, shortened, fs::copy_options::recursive);
+  std::string toml = read(shortened / "config.toml");
+  toml = std::regex_replace(toml, std::regex(R"(max_time = [^\n]*)"), "max_time = 0.001");
+  std::ofstream(shortened / "config.toml") << toml;
+  const std::string checkpoint_before = read(shortened / "checkpoint.pgc");
+  const Result short_limit = polygran("resume " + quote(shortened.string()));
+  EXPECT_EQ(short_limit.exit_code, 2) << short_limit.output;
+  EXPECT_NE(short_limit.output.find("run.max_time = 0.001 s is below the time the run has reached"),
+            std::string::npos)
+      << short_limit.output;
+  EXPECT_EQ(read(shortened / "checkpoint.pgc"), checkpoint_before);
+
   const Result resumed = polygran("resume " + quote(broken.string()));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_EQ(read(broken / "checkpoint.pgc"), read(straight / "checkpoint.pgc"))
@@ -597,11 +613,19 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_NE(other.output.find("law.mu = 0.1, the run was started with 0.6"), std::string::npos) << other.output;
   EXPECT_EQ(read(out / "law.k_coh=0" / "config.toml"), run_config);
   EXPECT_EQ(read(out / "sweep.csv"), first_table);
-  for (const char* command : {"resume ", "analyze "}) {
-    const Result r = polygran(command + quote(out.string()));
+  for (const std::string& command : {"resume " + quote(out.string()), "analyze " + quote(out.string()),
+                                    "run " + quote(cfg.string()) + " --out " + quote(out.string())}) {
+    const Result r = polygran(command);
     EXPECT_EQ(r.exit_code, 2) << command << r.output;
     EXPECT_NE(r.output.find("a sweep folder"), std::string::npos) << r.output;
   }
+  EXPECT_EQ(read(out / "sweep.csv"), first_table);
+  // A --set of the varied key would be overruled unseen by every value.
+  const Result overruled = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " +
+                                    quote(out.string()) + " --set law.k_coh=5");
+  EXPECT_EQ(overruled.exit_code, 2) << overruled.output;
+  EXPECT_NE(overruled.output.find("--set law.k_coh=5: sets the key the sweep varies"), std::string::npos)
+      << overruled.output;
   // A sweep analyses every run (its table is their metrics): a run set not to
   // be analysed is refused, whichever it is, before any run starts.
   const fs::path unanalysed_out = scratch("sweep_unanalysed");
@@ -626,6 +650,15 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_NE(twice.exit_code, 0);
   EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
   EXPECT_FALSE(fs::exists(out2));
+  // A value the scene refuses (no room under the outlet) is refused before
+  // the run of the other value is spent.
+  const Result no_room = polygran("sweep " + quote(cfg.string()) + " --vary crater.collect_depth=8,0.1 --out " +
+                                  quote(out2.string()));
+  EXPECT_EQ(no_room.exit_code, 2) << no_room.output;
+  EXPECT_NE(no_room.output.find("--vary crater.collect_depth=0.1: "), std::string::npos) << no_room.output;
+  EXPECT_NE(no_room.output.find("must leave room for the particles under the outlet"), std::string::npos)
+      << no_room.output;
+  EXPECT_FALSE(fs::exists(out2)) << "a refused sweep ran or wrote something";
   // One key per sweep: a second --vary is named, not taken for the first.
   // (Options before the file: each --vary takes one value, not the file.)
   const Result two_keys = polygran("sweep --vary law.k_coh=0,1e3 --vary law.mu=0.3,0.6 " + quote(cfg.string()) +
@@ -635,6 +668,26 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
             std::string::npos)
       << two_keys.output;
   EXPECT_FALSE(fs::exists(out2));
+}
+
+// sweep.csv's value column holds the value as the configuration read it:
+// 1_000 is a TOML number as 1000 is.
+TEST(Cli, ASweepTableHoldsTheValuesAsTheConfigurationReadThem) {
+  const fs::path cfg = write_config("tiny_pile_sweep",
+                                    "[run]\nscene = \"pile\"\nmax_time = 0.001\n[pile]\nwidth = 4\nrows = 1\n"
+                                    "[output]\nfigures = false\n");
+  const fs::path out = scratch("sweep_toml_numbers");
+  const Result r = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=1_000,2_500.5 --out " +
+                            quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream table(read(out / "sweep.csv"));
+  std::string header, row;
+  std::getline(table, header);
+  std::vector<std::string> starts;
+  while (std::getline(table, row)) starts.push_back(row.substr(0, row.find(",finished")));
+  EXPECT_EQ(starts, (std::vector<std::string>{"law.k_coh=1_000,law.k_coh=1_000,1000",
+                                              "law.k_coh=2_500.5,law.k_coh=2_500.5,2500.5"}))
+      << read(out / "sweep.csv");
 }
 
 // The thread count asked for leaves no trace in the files: the checkpoint,

@@ -133,7 +133,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadBody{"NanAngularVelocity", "corners = 5\nradius = 1e-3\ncentre = [0.0, 0.0]\nangular_velocity = nan\n",
                 {"free.particle.angular_velocity", "nan", "finite"}},
         BadBody{"InfiniteVelocity", "corners = 5\nradius = 1e-3\ncentre = [0.0, 0.0]\nvelocity = [inf, 0.0]\n",
-                {"free.particle.velocity", "finite"}}),
+                {"free.particle.velocity", "finite"}},
+        // The corners of points are in the world frame: a centre, radius or
+        // angle beside them would be dropped unseen.
+        BadBody{"CentreBesidePoints", "points = [[0.0, 0.0], [1e-3, 0.0], [0.0, 1e-3]]\ncentre = [5.0, 5.0]\n",
+                {"test.toml:5", "free.particle.centre", "given by points", "one form"}},
+        BadBody{"AngleBesidePoints", "points = [[0.0, 0.0], [1e-3, 0.0], [0.0, 1e-3]]\nangle = 1.0\n",
+                {"test.toml:5", "free.particle.angle", "given by points"}},
+        BadBody{"RadiusBesidePoints", "radius = 3.0\npoints = [[0.0, 0.0], [1e-3, 0.0], [0.0, 1e-3]]\n",
+                {"test.toml:4", "free.particle.radius", "given by points"}}),
     [](const ::testing::TestParamInfo<BadBody>& i) { return std::string(i.param.name); });
 
 // A value set on the command line is named as such, also by the checks

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/state_hash.h"
+#include "io/checkpoint.h"
 #include "run/config.h"
 #include "run/analyze.h"
 #include "run/runner.h"
@@ -461,6 +462,34 @@ TEST(FrameAnalysis, ResumeRefusesAConfigurationThatDiffersFromTheRunsStart) {
   EXPECT_NEAR(resumed.world().time(), 0.02, 0.5 * resumed.world().settings().dt);  // on to the new limit
   fs::remove_all(dir);
 }
+
+// A checkpoint whose checksums hold but whose run state lacks a key (a
+// hand-edited or foreign file) is a checkpoint error naming the file and the
+// key, as a damaged one is, not a stray JSON exception.
+class RunStateKey : public ::testing::TestWithParam<const char*> {};
+TEST_P(RunStateKey, MissingIsACheckpointErrorNamingIt) {
+  namespace fs = std::filesystem;
+  const Config c = tiny_crater({"run.max_time=0.01", "output.figures=false"});
+  const auto dir = fs::temp_directory_path() /
+                   ("polygran_state_key_" + std::string(GetParam()) + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  { const polygran::Run started = polygran::Run::start(c, dir); }
+  World w(c.world_settings());
+  nlohmann::json state = nlohmann::json::parse(load_checkpoint(dir / "checkpoint.pgc", w));
+  ASSERT_TRUE(state.contains(GetParam())) << state.dump();
+  state.erase(GetParam());
+  write_checkpoint(dir / "checkpoint.pgc", w, state.dump());
+  try {
+    polygran::Run::resume(dir);
+    ADD_FAILURE() << "a run state without '" << GetParam() << "' must be refused";
+  } catch (const CheckpointError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("checkpoint.pgc"), std::string::npos) << m;
+    EXPECT_NE(m.find("'" + std::string(GetParam()) + "'"), std::string::npos) << m;
+  }
+  fs::remove_all(dir);
+}
+INSTANTIATE_TEST_SUITE_P(Keys, RunStateKey, ::testing::Values("frames", "next_frame_time", "experiment"));
 
 // A killed run has frames written after its last checkpoint. Reading it
 // (analyze, render) must leave them where they are; resuming supersedes them.
