@@ -10,7 +10,8 @@
 # (default 1) each; prints each build's median particle-steps per second
 # over all its repetitions, and B / A. FILTER: a --benchmark_filter (default
 # the settled piles of 2k and 32k particles, 1 and 2 threads, dry, and 2k
-# with cohesion).
+# with cohesion; any BM_ benchmark of bench_step, e.g. BM_Checkpoint with
+# POLYGRAN_BENCH_CHECKPOINT set).
 set -euo pipefail
 
 [ $# -ge 2 ] || { echo "usage: $0 BUILD_A BUILD_B [FILTER]" >&2; exit 2; }
@@ -35,7 +36,7 @@ for round in $(seq "$ROUNDS"); do
     "$dir/bench/bench_step" --benchmark_filter="$FILTER" --benchmark_min_time="$MIN_TIME" \
       --benchmark_repetitions="$REPS" --benchmark_report_aggregates_only=false --benchmark_format=csv 2>/dev/null |
       awk -F, '$1 == "name" { for (k = 1; k <= NF; ++k) if ($k == "items_per_second") col = k }
-               /^"BM_Step/ && $1 !~ /_(mean|median|stddev|cv)"$/ {
+               /^"BM_/ && $1 !~ /_(mean|median|stddev|cv)"$/ {
                  name = $1; gsub(/"/, "", name); sub(/\/real_time$/, "", name)
                  print name, $col }' >> "$out/$side"
   done
