@@ -365,6 +365,11 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     chart->SetLayoutStrategy(vtkChart::AXES_TO_RECT);
     chart->SetSize(vtkRectf(static_cast<float>(left), static_cast<float>(bottom),
                             static_cast<float>(W - left - right), static_cast<float>(H - bottom - top)));
+    // The chart is given coordinates relative to the axis ranges, 0 .. 1:
+    // VTK 9.1 shifts and scales the coordinates of a narrow span far from
+    // zero itself, and lost the points of two runs 0.3% apart (3.18 and
+    // 3.17) that way. The ticks are ours, so the labels keep the values.
+    auto relative = [](double v, std::pair<double, double> r) { return (v - r.first) / (r.second - r.first); };
     // The axis titles are drawn by us below: VTK places them over wide tick labels.
     auto setup_axis = [&](vtkAxis* axis, std::pair<double, double> r,
                           const std::vector<std::pair<double, std::string>>& ticks) {
@@ -379,11 +384,11 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       axis->SetTickLength(static_cast<float>(tick_len));
       axis->SetLabelOffset(static_cast<float>(0.3 * font));
       axis->SetBehavior(vtkAxis::FIXED);
-      axis->SetRange(r.first, r.second);
+      axis->SetRange(0.0, 1.0);
       vtkNew<vtkDoubleArray> positions;
       vtkNew<vtkStringArray> labels;
       for (const auto& [pos, label] : ticks) {
-        positions->InsertNextValue(pos);
+        positions->InsertNextValue(relative(pos, r));
         labels->InsertNextValue(label);
       }
       axis->SetCustomTickPositions(positions, labels);
@@ -400,8 +405,8 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       xa->SetName("x");
       ya->SetName(p.label.c_str());
       for (const auto& [x, y] : p.pts) {
-        xa->InsertNextValue(x);
-        ya->InsertNextValue(y);
+        xa->InsertNextValue(relative(x, xr));
+        ya->InsertNextValue(relative(y, yr));
       }
       table->AddColumn(xa);
       table->AddColumn(ya);
@@ -493,8 +498,17 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       view->GetRenderer()->AddActor2D(t);
     };
     const double plot_cx = left + 0.5 * (W - left - right), plot_cy = bottom + 0.5 * (H - bottom - top);
-    if (!o.x_label.empty()) add_text(o.x_label, plot_cx, margin + 0.6 * font, font, false, 0);
-    if (!o.y_label.empty()) add_text(o.y_label, margin + 0.6 * font, plot_cy, font, false, 90);
+    // An axis title no longer than its axis (a long one reached into the
+    // title band): the font shrinks as the plot title's does.
+    auto fitted = [&](const std::string& text, int length) {
+      int size = font;
+      while (size > 8 && detail::text_extent(text, size)[0] > length) --size;
+      return size;
+    };
+    if (!o.x_label.empty())
+      add_text(o.x_label, plot_cx, margin + 0.6 * font, fitted(o.x_label, W - left - right), false, 0);
+    if (!o.y_label.empty())
+      add_text(o.y_label, margin + 0.6 * font, plot_cy, fitted(o.y_label, H - bottom - top), false, 90);
     // An empty plot says so (every value null, e.g. heap C before any grain
     // reached the collecting floor), rather than look like a failed drawing.
     if (plotted == 0) add_text("no data: every value is null or not finite", plot_cx, plot_cy, font, false, 0);
@@ -579,7 +593,7 @@ Figure plot_spectra(const std::vector<LabelledTable>& runs, const std::string& x
 Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t,
                     const std::vector<std::string>& ys, PlotOptions o) {
   static const std::map<std::string, std::string> names = {
-      {"below", "discharged (below the outlet)"}, {"above", "above the outlet"}};
+      {"below", "discharged (below the outlet)"}, {"above", "over the outlet (its middle half)"}};
   std::vector<PlotSeries> series;
   std::string t_unit;
   for (const LabelledTable& run : runs) {

@@ -487,11 +487,17 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
   }
   const double f_ref = o.force_reference > 0 ? o.force_reference : f_max;
 
+  // Every contact drawn at least this wide, so that the weak ones (a
+  // cohesive pull is the small difference of two forces) are seen at print
+  // size; the caption says so.
+  constexpr double kMinChainPixels = 1.5;
   const std::string what = std::string("force chains: line width ") + (detail::unicode_text() ? "∝" : "~") +
                            " net normal force (" + detail::format_number(o.max_chain_width_d, 2) + " d = " +
-                           detail::format_number(f_ref, 3) + " N)" +
+                           detail::format_number(f_ref, 3) + " N, at least " +
+                           detail::format_number(kMinChainPixels, 2) + " px)" +
                            (tension ? "  |  compression dark, tension vermillion" : "");
   SceneFigure fig(o, single_layout(view, o, false, caption_for(frame, o, what)));
+  const double w_min = kMinChainPixels / fig.view(0).pixels_per_metre;  // m
   add_walls(fig, 0, frame, o);
   if (has_cells(frame.particles)) {
     std::vector<Rgb> grey(static_cast<std::size_t>(frame.particles->GetNumberOfCells()),
@@ -510,7 +516,7 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
         const double dx = c.bx - c.ax, dy = c.by - c.ay;
         const double len = std::hypot(dx, dy);
         if (!(len > 0)) continue;
-        const double half = 0.5 * w_max * std::min(std::abs(c.force) / f_ref, 4.0);
+        const double half = 0.5 * std::max(w_max * std::min(std::abs(c.force) / f_ref, 4.0), w_min);
         const double nx = -dy / len * half, ny = dx / len * half;
         const vtkIdType ids[4] = {points->InsertNextPoint(c.ax + nx, c.ay + ny, 0.01),
                                   points->InsertNextPoint(c.ax - nx, c.ay - ny, 0.01),

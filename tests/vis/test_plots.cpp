@@ -331,6 +331,34 @@ TEST(Plots, TheContactAndPersistencePlotsDrawEverySeries) {
   }
 }
 
+// Data whose values differ by a tiny fraction of their size (two runs of a
+// sweep with nearly the same contact number) are drawn: VTK's own
+// shift-and-scale of narrow coordinate spans far from zero lost them (both
+// points of 3.1818 and 3.1727 vanished), so the chart is given coordinates
+// relative to the axis ranges.
+struct NarrowSpan {
+  const char* name;
+  double y0, y1;
+};
+void PrintTo(const NarrowSpan& s, std::ostream* os) { *os << s.name << " (" << s.y0 << ", " << s.y1 << ")"; }
+class PlotsOfANarrowSpan : public ::testing::TestWithParam<NarrowSpan> {};
+TEST_P(PlotsOfANarrowSpan, DrawEveryPoint) {
+  PlotSeries s;
+  s.label = "runs";
+  s.style = PlotSeries::Style::Points;
+  s.x = {0.0, 5000.0};
+  s.y = {GetParam().y0, GetParam().y1};
+  const Figure f = plot_xy({s}, small());
+  // Two markers of at least 7 px across, in the series colour.
+  EXPECT_GT(count_near(f, palette::series(0)), 40) << GetParam().y0 << ", " << GetParam().y1;
+}
+INSTANTIATE_TEST_SUITE_P(Spans, PlotsOfANarrowSpan,
+                         ::testing::Values(NarrowSpan{"ContactNumbers", 3.1818, 3.1727},
+                                           NarrowSpan{"TenTimesLarger", 31.818, 31.727},
+                                           NarrowSpan{"OnePerMille", 1000.0, 1001.0},
+                                           NarrowSpan{"Wide", 3.18, 1.5}),
+                         [](const ::testing::TestParamInfo<NarrowSpan>& i) { return std::string(i.param.name); });
+
 TEST(Plots, ColumnNamesAreParameters) {
   const Table t = parse_csv("kc,phiA,phiB\n0,20,21\n1e5,25,26\n");
   SweepColumns c;
