@@ -104,6 +104,12 @@ struct FigureOptions {
   // scale, colour bar title (default: array name and unit).
   std::optional<std::pair<double, double>> range;
   bool log_scale = false;
+  // A log scale without a fixed range spans at most this many decades,
+  // down from the decade above the largest value: the grains at rest sit at
+  // rounding noise (1e-28 J beside 1e-7 J) and would squeeze the moving ones
+  // into one end of the bar. Lower values take the lowest colour, and the
+  // bar's lowest label reads "<= ...".
+  int log_decades = 10;
   std::string colorbar_title;
   bool colorbar = true;
 

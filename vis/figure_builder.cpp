@@ -507,7 +507,7 @@ void SceneFigure::add_scale_bar(double d) {
 }
 
 void SceneFigure::add_colorbar(vtkLookupTable* lut, double lo, double hi, bool log_scale,
-                               bool discrete, const std::string& title) {
+                               bool discrete, const std::string& title, bool open_below) {
   if (colorbar_width_ == 0 || views_.empty()) return;
   const SceneView& v = views_.back();
   const double bar_w = 0.8 * font_;
@@ -560,6 +560,15 @@ void SceneFigure::add_colorbar(vtkLookupTable* lut, double lo, double hi, bool l
         labels.clear();
         labels.emplace_back(y0, format_number(lo, 2));
         labels.emplace_back(y1, format_number(hi, 2));
+      }
+      if (open_below) {
+        // The lowest label is lo's, marked as a bound; a tick too close
+        // above it gives way.
+        if (std::abs(labels.front().first - y0) > 0.5) {
+          while (!labels.empty() && labels.front().first - y0 < 1.5 * label_size) labels.erase(labels.begin());
+          labels.insert(labels.begin(), {y0, format_number(lo, 2)});
+        }
+        labels.front().second = (unicode_text() ? "≤ " : "<= ") + labels.front().second;
       }
     } else {
       const std::vector<double> ticks = nice_ticks(lo, hi, 5);

@@ -98,8 +98,10 @@ public:
   // the caption (which the constructor draws).
   void add_scale_bar(double d);
   // Colour bar right of the scenes. discrete: integer classes lo..hi.
+  // open_below: values under lo are drawn in lo's colour; the lowest label
+  // reads "<= lo" (a log scale cut at FigureOptions::log_decades).
   void add_colorbar(vtkLookupTable* lut, double lo, double hi, bool log_scale, bool discrete,
-                    const std::string& title);
+                    const std::string& title, bool open_below = false);
 
   Figure finish();
 

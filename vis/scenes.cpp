@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
+#include <vector>
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
@@ -376,6 +377,11 @@ Figure render_field(const FrameData& frame, const std::string& array, const Figu
   const bool log_scale = o.log_scale;
   if (log_scale && !(lo > 0)) lo = min_positive < 1e300 ? min_positive : hi * 1e-6;
   if (log_scale && !(hi > lo)) hi = lo * 10;
+  bool open_below = false;  // values below lo are drawn in its colour
+  if (log_scale && !o.range && hi > 0) {
+    const double floor_value = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9) - o.log_decades);
+    if (lo < floor_value) lo = floor_value, open_below = true;
+  }
   // Contact numbers on one scale from 0 to at least 6 (the triangular
   // lattice's), so that the colours of two frames or two runs compare and a
   // frame without contacts is the low end, not the top, of the bar.
@@ -413,7 +419,7 @@ Figure render_field(const FrameData& frame, const std::string& array, const Figu
   add_particles(fig, 0, frame.particles, colors, o, d, palette::text);
   if (o.colorbar)
     fig.add_colorbar(lut, lo, hi, log_scale, discrete,
-                     o.colorbar_title.empty() ? info.title : o.colorbar_title);
+                     o.colorbar_title.empty() ? info.title : o.colorbar_title, open_below);
   if (o.scale_bar && has_diameter(frame)) fig.add_scale_bar(d);
   return fig.finish();
 }
@@ -596,23 +602,34 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
   }
   add_particles(fig, 0, particles, colors, o, d, palette::text);
 
-  // Outline histograms: the outline of each bar, drawn over the particles.
+  // Outline histograms: the step outline along the bar tops, from the base
+  // up and back down to it, drawn over the particles (the bars' inner edges
+  // would cut every grain; the paper's Fig. 1 shows the outline). A bin
+  // without a value breaks the outline.
   const double line_px = std::max(1.5, fig.font() / 14.0);
   for (const OutlineHistogram& h : overlay.histograms) {
     if (h.edges.size() != h.tops.size() + 1 || h.tops.empty()) continue;
     vtkNew<vtkPolyData> bars;
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> lines;
+    std::vector<vtkIdType> run;  // the outline of one stretch of finite bins
+    auto close_run = [&](double x_end) {
+      if (run.empty()) return;
+      run.push_back(points->InsertNextPoint(x_end, h.base, 0.02));
+      lines->InsertNextCell(static_cast<vtkIdType>(run.size()), run.data());
+      run.clear();
+    };
     for (std::size_t k = 0; k < h.tops.size(); ++k) {
-      if (!std::isfinite(h.tops[k])) continue;
       const double x0 = h.edges[k], x1 = h.edges[k + 1], top = h.tops[k];
-      const vtkIdType ids[5] = {points->InsertNextPoint(x0, h.base, 0.02),
-                                points->InsertNextPoint(x0, top, 0.02),
-                                points->InsertNextPoint(x1, top, 0.02),
-                                points->InsertNextPoint(x1, h.base, 0.02),
-                                points->InsertNextPoint(x0, h.base, 0.02)};
-      lines->InsertNextCell(5, ids);
+      if (!std::isfinite(top)) {
+        close_run(x0);
+        continue;
+      }
+      if (run.empty()) run.push_back(points->InsertNextPoint(x0, h.base, 0.02));
+      run.push_back(points->InsertNextPoint(x0, top, 0.02));
+      run.push_back(points->InsertNextPoint(x1, top, 0.02));
     }
+    close_run(h.edges.back());
     bars->SetPoints(points);
     bars->SetLines(lines);
     vtkSmartPointer<vtkActor> a = detail::make_flat_actor(bars, nullptr, palette::black);

@@ -404,6 +404,7 @@ TEST(Field, KineticEnergyOverManyDecadesGetsAFewDecadeLabels) {
   for (int width : {400, 1600}) {
     FigureOptions o = small(width);
     o.log_scale = true;
+    o.log_decades = 40;  // the whole 23 decades (the cut is tested below)
     const Figure fig = render_field(f, "kinetic_energy", o);
     save_png(fig, test::scratch_dir("log_colorbar_" + std::to_string(width)) / "kinetic_energy.png");
     const std::vector<std::string>& labels = fig.colorbar_labels;
@@ -424,6 +425,36 @@ TEST(Field, KineticEnergyOverManyDecadesGetsAFewDecadeLabels) {
     EXPECT_GT(exponents[1], exponents[0]) << "bottom to top";
   }
 }
+
+// A log scale spans at most log_decades decades down from the decade above
+// the largest value; the grains below (at rest, at rounding noise) take the
+// lowest colour and the lowest label says it is a bound. Without values
+// below it, the scale is the data's and no label is marked.
+class LogDecades : public ::testing::TestWithParam<int> {};
+TEST_P(LogDecades, CutTheScaleBelowTheTopAndMarkTheBound) {
+  const int decades = GetParam();
+  FrameData f = heap_frame(8, 2);
+  std::vector<Particle> ps = test::heap(24, 8, 2, kR);
+  for (std::size_t k = 0; k < ps.size(); ++k)
+    ps[k].kinetic_energy = std::pow(10.0, -28.0 + 20.5 * static_cast<double>(k) / (ps.size() - 1));  // to 3e-8 J
+  f.particles = test::make_particles(ps);
+  FigureOptions o = small(1600);
+  o.log_scale = true;
+  o.log_decades = decades;
+  const std::string mark = detail::unicode_text() ? "≤" : "<=";
+  const std::string bound = mark + " " + detail::format_number(std::pow(10.0, -7 - decades), 2);
+  const Figure cut = render_field(f, "kinetic_energy", o);
+  ASSERT_GE(cut.colorbar_labels.size(), 2u);
+  EXPECT_EQ(cut.colorbar_labels.front(), bound);
+  for (std::size_t k = 1; k < cut.colorbar_labels.size(); ++k)
+    EXPECT_EQ(cut.colorbar_labels[k].find(mark), std::string::npos) << cut.colorbar_labels[k];
+  // Every value above the cut: the data's own scale, unmarked.
+  for (Particle& p : ps) p.kinetic_energy = std::max(p.kinetic_energy, std::pow(10.0, -7.0 - decades + 0.5));
+  f.particles = test::make_particles(ps);
+  const Figure whole = render_field(f, "kinetic_energy", o);
+  for (const std::string& l : whole.colorbar_labels) EXPECT_EQ(l.find(mark), std::string::npos) << l;
+}
+INSTANTIATE_TEST_SUITE_P(Decades, LogDecades, ::testing::Values(5, 10));
 
 // --------------------------------------------------------- force chains
 
