@@ -44,6 +44,9 @@ struct Figure {
   std::vector<SceneView> views;
   // The labels of the colour bar, bottom to top (empty without one).
   std::vector<std::string> colorbar_labels;
+  // A plot's labelled axis ticks, left to right and bottom to top (empty for
+  // scenes).
+  std::vector<std::string> x_tick_labels, y_tick_labels;
   int width() const;
   int height() const;
   // RGB of pixel (i, j), j counted from the bottom.

@@ -316,6 +316,9 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       const int e0 = static_cast<int>(std::floor(r.first)), e1 = static_cast<int>(std::ceil(r.second));
       const bool minor = e1 - e0 <= 5;
       const bool few = r.second - r.first <= 2.5;
+      // Within about a decade (wavenumbers 1 to 5, say) every minor tick is
+      // labelled: 2 and 5 alone would leave most of the axis unnamed.
+      const bool within_decade = r.second - r.first <= 1.05;
       for (int e = e0; e <= e1; ++e) {
         for (int m = 1; m <= 9; ++m) {
           const double pos = e + std::log10(static_cast<double>(m));
@@ -324,7 +327,7 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
             const double v = std::pow(10.0, e);
             ticks.emplace_back(pos, few ? detail::format_number(v) : detail::power_of_ten(e));
           } else if (minor) {
-            const bool label = few && (m == 2 || m == 5);
+            const bool label = within_decade || (few && (m == 2 || m == 5));
             ticks.emplace_back(pos, label ? detail::format_number(m * std::pow(10.0, e)) : std::string());
           }
         }
@@ -354,6 +357,10 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   const int right = std::max(margin + last_x / 2, font);
 
   Figure figure;
+  for (const auto& [pos, label] : xticks)
+    if (!label.empty()) figure.x_tick_labels.push_back(label);
+  for (const auto& [pos, label] : yticks)
+    if (!label.empty()) figure.y_tick_labels.push_back(label);
   OffscreenCanvas canvas(W, H, o.multisamples);
   {
     // The view holds the canvas's window: it lives in this scope only.

@@ -359,6 +359,30 @@ INSTANTIATE_TEST_SUITE_P(Spans, PlotsOfANarrowSpan,
                                            NarrowSpan{"Wide", 3.18, 1.5}),
                          [](const ::testing::TestParamInfo<NarrowSpan>& i) { return std::string(i.param.name); });
 
+// A log axis within about a decade (the wavenumbers 1-5 of a raggedness
+// spectrum) names every tick; over more decades only 2 and 5 between the
+// powers of ten, or the powers alone.
+struct LogAxis {
+  const char* name;
+  double x0, x1;
+  std::vector<std::string> labels;
+};
+void PrintTo(const LogAxis& a, std::ostream* os) { *os << a.name; }
+class LogAxisLabels : public ::testing::TestWithParam<LogAxis> {};
+TEST_P(LogAxisLabels, NameEveryTickWithinADecade) {
+  PlotSeries s;
+  s.x = {GetParam().x0, GetParam().x1};
+  s.y = {1.0, 0.01};
+  PlotOptions o = small();
+  o.log_x = o.log_y = true;
+  EXPECT_EQ(plot_xy({s}, o).x_tick_labels, GetParam().labels);
+}
+INSTANTIATE_TEST_SUITE_P(
+    Spans, LogAxisLabels,
+    ::testing::Values(LogAxis{"OneToFive", 1.0, 5.0, {"1", "2", "3", "4", "5"}},
+                      LogAxis{"OneToHundred", 1.0, 100.0, {"1", "2", "5", "10", "20", "50", "100"}}),
+    [](const ::testing::TestParamInfo<LogAxis>& i) { return std::string(i.param.name); });
+
 TEST(Plots, ColumnNamesAreParameters) {
   const Table t = parse_csv("kc,phiA,phiB\n0,20,21\n1e5,25,26\n");
   SweepColumns c;
