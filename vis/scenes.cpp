@@ -348,6 +348,9 @@ Figure render_layers(const FrameData& frame, const FigureOptions& o) {
 }
 
 Figure render_field(const FrameData& frame, const std::string& array, const FigureOptions& o) {
+  if (o.log_scale && o.log_decades < 1)
+    throw std::invalid_argument("render_field: FigureOptions::log_decades = " + std::to_string(o.log_decades) +
+                                "; expected at least 1 decade");
   const std::vector<double> values = particle_values(frame, array);
   if (values.empty() && has_cells(frame.particles)) {
     std::string names;

@@ -480,7 +480,7 @@ Overlap overlap(const PolygonView& pi, const PolygonView& pj) {
   LocalFrame L;
   // (Of d rather than u: the same angle, and off the chain of the square root
   // and the division that u waits for.)
-  const double direction = rough_atan2(d.y(), d.x());  // of u; -u points the other way
+  const double direction = rough_atan2(d.y(), d.x());  // -u points the other way: + pi
   // (The four factors are positive where a window uses them: the other
   // centre outside each disk, lens_window's second case.)
   const double heron =

@@ -21,6 +21,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The experiment ends itself at run.max_time, at its first look at or after
+// it; a run that reaches this time has passed that look by more than a step
+// (the guard of Run::advance, which only bounds a protocol that would not end).
+double hard_stop_time(const Config& c, double dt) {
+  return c.real("run.max_time") + c.real("protocol.check_interval") + 2.0 * dt;
+}
+
 // A folder a start left when it was killed between its first frame and its
 // first checkpoint: series.pvd listing frame 0 alone, no checkpoint, no
 // analysis. Anything else without a checkpoint (a series of more frames, a
@@ -294,14 +301,17 @@ Run Run::load(const fs::path& run_dir, bool for_reading) {
     throw CheckpointError((run_dir / "checkpoint.pgc").string() +
                           ": the run state is not what this version writes (" + e.what() + ")");
   }
-  // A run cannot go back: with a limit below the time it has reached it
-  // would take no step and end on a state it has not evaluated.
+  // A run cannot go back. One past its limit but before the look that ends
+  // it (looks come every protocol.check_interval) steps on to that look, as
+  // the uninterrupted run does; one past even that would take no step and
+  // end on a state it has not evaluated.
   const double max_time = r.config_.real("run.max_time"), t = r.world_->time();
-  if (!for_reading && !r.experiment_->done() && !reached(max_time, t, r.world_->settings().dt)) {
+  if (!for_reading && !r.experiment_->done() && t >= hard_stop_time(r.config_, r.world_->settings().dt)) {
     std::ostringstream m;
     m << (run_dir / "config.toml").string() << ": run.max_time = " << max_time
       << " s is below the time the run has reached, t = " << t
-      << " s; expected at least t (the run continues from there), or a new run with the shorter limit";
+      << " s, by more than a protocol.check_interval; expected a limit the run has not passed (it continues "
+         "from t), or a new run with the shorter limit";
     throw ConfigError(m.str());
   }
   const VtkSeriesOptions options = series_options(r.config_);
@@ -359,9 +369,7 @@ Run::Stop Run::advance(const ProgressCallback& progress) {
   auto last_checkpoint = clock::now(), last_report = clock::now();
   std::int64_t steps_at_report = world_->step_count();
   World& w = *world_;
-  // The experiment ends itself at run.max_time (at its next look); the
-  // guard only bounds a protocol that would not.
-  const double hard_stop = max_time + config_.real("protocol.check_interval") + 2.0 * dt;
+  const double hard_stop = hard_stop_time(config_, dt);
   auto frame_due = [&](double t) { return reached(t, next_frame_time_, dt); };
   while (!experiment_->done() && w.time() < hard_stop) {
     // The contacts' details only for the steps that are written: a frame's,

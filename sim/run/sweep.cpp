@@ -105,18 +105,14 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
 SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
                       const SweepSpec& spec, const fs::path& out, int parallel_runs, const SweepLog& log,
                       const SweepProgress& progress) {
+  // A --set of the varied key would be overruled by every value, unseen.
+  for (const std::string& o : overrides)
+    if (o.substr(0, o.find('=')) == spec.key)
+      throw ConfigError("--set " + o + ": sets the key the sweep varies (--vary " + spec.key +
+                        "=...), whose values would overrule it; expected the key in one of the two");
   // Every configuration first: a rejected value writes nothing.
   std::vector<Config> configs;
   SweepResult result;
-  // A --set of the varied key would be overruled by every value, unseen.
-  for (const std::string& o : overrides) {
-    std::string key = o.substr(0, o.find('='));
-    key.erase(0, key.find_first_not_of(" \t"));
-    key.erase(key.find_last_not_of(" \t") + 1);
-    if (key == spec.key)
-      throw ConfigError("--set " + o + ": sets the key the sweep varies (--vary " + spec.key +
-                        "=...), whose values would overrule it; expected the key in one of the two");
-  }
   for (const std::string& v : spec.values) {
     configs.push_back(load_config(config_path, overrides, {spec.key + "=" + v}));
     for (std::size_t k = 0; k + 1 < configs.size(); ++k)
@@ -159,7 +155,7 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
       try {
         Run::check_startable(configs[k]);
       } catch (const ConfigError& e) {
-        throw ConfigError("--vary " + spec.key + "=" + spec.values[k] + ": " + e.what());
+        throw ConfigError("with --vary " + spec.key + "=" + spec.values[k] + ": " + e.what());
       }
     }
   }

@@ -655,7 +655,7 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   const Result no_room = polygran("sweep " + quote(cfg.string()) + " --vary crater.collect_depth=8,0.1 --out " +
                                   quote(out2.string()));
   EXPECT_EQ(no_room.exit_code, 2) << no_room.output;
-  EXPECT_NE(no_room.output.find("--vary crater.collect_depth=0.1: "), std::string::npos) << no_room.output;
+  EXPECT_NE(no_room.output.find("with --vary crater.collect_depth=0.1: "), std::string::npos) << no_room.output;
   EXPECT_NE(no_room.output.find("must leave room for the particles under the outlet"), std::string::npos)
       << no_room.output;
   EXPECT_FALSE(fs::exists(out2)) << "a refused sweep ran or wrote something";

@@ -456,6 +456,18 @@ TEST_P(LogDecades, CutTheScaleBelowTheTopAndMarkTheBound) {
 }
 INSTANTIATE_TEST_SUITE_P(Decades, LogDecades, ::testing::Values(5, 10));
 
+TEST(Field, ALogScaleOfNoDecadeIsAnError) {
+  FigureOptions o = small();
+  o.log_scale = true;
+  o.log_decades = 0;
+  try {
+    render_field(heap_frame(8, 2), "kinetic_energy", o);
+    FAIL() << "a log scale of 0 decades was drawn";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("log_decades = 0; expected at least 1"), std::string::npos) << e.what();
+  }
+}
+
 // --------------------------------------------------------- force chains
 
 // Two chains side by side, one with twice the force of the other.
@@ -549,6 +561,21 @@ TEST(ForceChains, BalancedContactsDrawNothing) {
   const Figure fig = render_force_chains(f, o);
   EXPECT_EQ(chain_thickness(fig, 0, palette::text) + chain_thickness(fig, 0, palette::vermillion), 0);
   EXPECT_GT(chain_thickness(fig, 6e-3, palette::text), 0);
+}
+
+// A pull a thousand times weaker than the strongest contact would be a
+// fraction of a pixel wide: it is drawn 1.5 px wide, in its colour, and the
+// strong chain keeps its width.
+TEST(ForceChains, AWeakPullIsDrawnAtLeastOneAndAHalfPixelsWide) {
+  FrameData f = two_chains(0, 0);
+  f.contacts = test::make_contacts({{0, 1, 0, -0.1e-3, 0, 0.1e-3, 3.0, 1.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 1.002}});
+  FigureOptions o = small(600);
+  o.multisamples = 0;
+  const Figure fig = render_force_chains(f, o);
+  const double widest = o.max_chain_width_d * 2 * kR * fig.views.at(0).pixels_per_metre;
+  EXPECT_NEAR(chain_thickness(fig, 0, palette::text), widest, 1.5);
+  EXPECT_GE(chain_thickness(fig, 6e-3, palette::vermillion), 1) << "the weak pull vanished";
+  EXPECT_LE(chain_thickness(fig, 6e-3, palette::vermillion), 3);
 }
 
 class ForceChainsArrays : public ::testing::TestWithParam<const char*> {};

@@ -5,6 +5,7 @@
 
 #include "core/state_hash.h"
 #include "io/checkpoint.h"
+#include "io/interrupt.h"
 #include "run/config.h"
 #include "run/analyze.h"
 #include "run/runner.h"
@@ -18,9 +19,12 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include "scenes/draining.h"
 
 namespace polygran {
@@ -461,6 +465,56 @@ TEST(FrameAnalysis, ResumeRefusesAConfigurationThatDiffersFromTheRunsStart) {
   ASSERT_EQ(resumed.advance(), polygran::Run::Stop::finished);
   EXPECT_NEAR(resumed.world().time(), 0.02, 0.5 * resumed.world().settings().dt);  // on to the new limit
   fs::remove_all(dir);
+}
+
+// Looks come every protocol.check_interval, and the run ends at the first
+// one at or after run.max_time. A run interrupted at t, its limit then
+// lowered to just after the last look before t (so below t, but its ending
+// look still ahead), resumes and ends where a run started with that limit
+// ends; it is not refused as past its limit.
+TEST(FrameAnalysis, ALimitBelowTheTimeReachedButBeforeTheEndingLookResumes) {
+  namespace fs = std::filesystem;
+  constexpr double kLooks = 0.04;  // s
+  const std::vector<std::string> sets = {"protocol.check_interval=0.04", "output.figures=false",
+                                         "output.progress_interval=0.05"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), sets.begin(), sets.end());
+    return tiny_crater(extra);
+  };
+  const auto base = fs::temp_directory_path() / ("polygran_past_limit_" + std::to_string(getpid()));
+  fs::remove_all(base);
+  double t = 0;
+  {
+    polygran::Run run = polygran::Run::start(with({"run.max_time=0.5"}), base / "interrupted");
+    // Reports come every 0.05 s of wall-clock time; the first after the
+    // first look asks for the interrupt.
+    const polygran::Run::Stop stop = run.advance([](const Progress& p) {
+      if (p.time > 1.2 * 0.04) std::raise(SIGINT);
+    });
+    clear_interrupt();
+    ASSERT_EQ(stop, polygran::Run::Stop::interrupted);
+    t = run.world().time();
+  }
+  const double last_look = std::floor(t / kLooks) * kLooks;
+  ASSERT_GT(t - last_look, 2e-4) << "t = " << t << " s: too close to a look for this test";
+  std::ostringstream limit;
+  limit.precision(17);
+  limit << last_look + 1e-4;
+  {
+    std::ifstream in(base / "interrupted" / "config.toml");
+    std::string toml(std::istreambuf_iterator<char>(in), {});
+    const auto at = toml.find("max_time = 0.5");
+    ASSERT_NE(at, std::string::npos) << toml;
+    toml.replace(at, std::string("max_time = 0.5").size(), "max_time = " + limit.str());
+    std::ofstream(base / "interrupted" / "config.toml") << toml;
+  }
+  polygran::Run resumed = polygran::Run::resume(base / "interrupted");
+  ASSERT_EQ(resumed.advance(), polygran::Run::Stop::finished);
+  polygran::Run whole = polygran::Run::start(with({"run.max_time=" + limit.str()}), base / "whole");
+  ASSERT_EQ(whole.advance(), polygran::Run::Stop::finished);
+  EXPECT_GT(whole.world().time(), t) << "the run with the lower limit ends at the look after t";
+  EXPECT_EQ(state_hash(resumed.world()), state_hash(whole.world()));
+  fs::remove_all(base);
 }
 
 // A checkpoint whose checksums hold but whose run state lacks a key (a
