@@ -521,6 +521,24 @@ int chain_thickness(const Figure& fig, double y, const Rgb& c) {
   return n;
 }
 
+// The frame of two_chains with the two given contacts (the lower one between
+// particles 0 and 1, the upper between 2 and 3), drawn without
+// multisampling so that chain_thickness counts whole pixels.
+Figure draw_chains(const test::Contact& lower, const test::Contact& upper, double k_coh = 0) {
+  FrameData f = two_chains(0, 0);
+  f.contacts = test::make_contacts({lower, upper});
+  f.k_coh = k_coh;
+  FigureOptions o = small(600);
+  o.multisamples = 0;
+  return render_force_chains(f, o);
+}
+
+// The width (px) of a chain at the reference force: FigureOptions'
+// max_chain_width_d diameters.
+double widest_chain(const Figure& fig) {
+  return FigureOptions().max_chain_width_d * 2 * kR * fig.views.at(0).pixels_per_metre;
+}
+
 // Under cohesion the normal force is the repulsion minus the pull k_coh l:
 // the lower chain presses with 3 - 2 = 1 N, the upper pulls with 1 - 3 = -2 N.
 // The pull is drawn in vermillion at the width of 2 N (the largest
@@ -528,7 +546,6 @@ int chain_thickness(const Figure& fig, double y, const Rgb& c) {
 class ForceChainsOrder : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ForceChainsOrder, TensionIsDrawnInVermillionAtTheWidthOfItsPull) {
-  FrameData f = two_chains(0, 0);
   const bool swapped = GetParam();
   test::Contact press{0, 1, 0, -0.1e-3, 0, 0.1e-3, 3.0, 2.0};
   test::Contact pull{2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 3.0};
@@ -536,12 +553,8 @@ TEST_P(ForceChainsOrder, TensionIsDrawnInVermillionAtTheWidthOfItsPull) {
     std::swap(press.i, press.j);
     std::swap(pull.i, pull.j);
   }
-  f.contacts = test::make_contacts({press, pull});
-  f.k_coh = 1e5;
-  FigureOptions o = small(600);
-  o.multisamples = 0;
-  const Figure fig = render_force_chains(f, o);
-  const double widest = o.max_chain_width_d * 2 * kR * fig.views.at(0).pixels_per_metre;
+  const Figure fig = draw_chains(press, pull, 1e5);
+  const double widest = widest_chain(fig);
   EXPECT_NEAR(chain_thickness(fig, 6e-3, palette::vermillion), widest, 1.5);
   EXPECT_EQ(chain_thickness(fig, 6e-3, palette::text), 0) << "the pulling contact drawn as pressed";
   EXPECT_NEAR(chain_thickness(fig, 0, palette::text), widest / 2, 1.5);
@@ -554,11 +567,7 @@ INSTANTIATE_TEST_SUITE_P(BothOrders, ForceChainsOrder, ::testing::Bool(),
 // A contact whose repulsion balances its cohesion exactly carries no net
 // normal force and draws no chain; the other chain beside it still shows.
 TEST(ForceChains, BalancedContactsDrawNothing) {
-  FrameData f = two_chains(0, 0);
-  f.contacts = test::make_contacts({{0, 1, 0, -0.1e-3, 0, 0.1e-3, 2.0, 2.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 0.0}});
-  FigureOptions o = small(600);
-  o.multisamples = 0;
-  const Figure fig = render_force_chains(f, o);
+  const Figure fig = draw_chains({0, 1, 0, -0.1e-3, 0, 0.1e-3, 2.0, 2.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 0.0});
   EXPECT_EQ(chain_thickness(fig, 0, palette::text) + chain_thickness(fig, 0, palette::vermillion), 0);
   EXPECT_GT(chain_thickness(fig, 6e-3, palette::text), 0);
 }
@@ -567,13 +576,8 @@ TEST(ForceChains, BalancedContactsDrawNothing) {
 // fraction of a pixel wide: it is drawn 1.5 px wide, in its colour, and the
 // strong chain keeps its width.
 TEST(ForceChains, AWeakPullIsDrawnAtLeastOneAndAHalfPixelsWide) {
-  FrameData f = two_chains(0, 0);
-  f.contacts = test::make_contacts({{0, 1, 0, -0.1e-3, 0, 0.1e-3, 3.0, 1.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 1.002}});
-  FigureOptions o = small(600);
-  o.multisamples = 0;
-  const Figure fig = render_force_chains(f, o);
-  const double widest = o.max_chain_width_d * 2 * kR * fig.views.at(0).pixels_per_metre;
-  EXPECT_NEAR(chain_thickness(fig, 0, palette::text), widest, 1.5);
+  const Figure fig = draw_chains({0, 1, 0, -0.1e-3, 0, 0.1e-3, 3.0, 1.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 1.0, 1.002});
+  EXPECT_NEAR(chain_thickness(fig, 0, palette::text), widest_chain(fig), 1.5);
   EXPECT_GE(chain_thickness(fig, 6e-3, palette::vermillion), 1) << "the weak pull vanished";
   EXPECT_LE(chain_thickness(fig, 6e-3, palette::vermillion), 3);
 }
