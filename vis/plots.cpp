@@ -419,7 +419,9 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       table->AddColumn(ya);
       vtkPlot* plot = chart->AddPlot(p.style == PlotSeries::Style::Points ? vtkChart::POINTS : vtkChart::LINE);
       plot->SetInputData(table, 0, 1);
-      plot->SetLabel(p.label);
+      // (vtkChartLegend leaves 3 px between a line sample and its label: a
+      // space keeps the thick lines off the text.)
+      plot->SetLabel(" " + p.label);
       const Rgb c = palette::series(static_cast<int>(k));
       plot->SetColor(c.r8(), c.g8(), c.b8(), 255);
       plot->SetWidth(std::max(1.5f, font / 9.0f));
@@ -446,7 +448,7 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       const int pad = std::max(4, font / 4), symbol = static_cast<int>(std::lround(1.6 * font));
       int widest = 0;
       for (const Prepared& p : prepared)
-        if (!p.pts.empty()) widest = std::max(widest, detail::text_extent(p.label, legend_font)[0]);
+        if (!p.pts.empty()) widest = std::max(widest, detail::text_extent(" " + p.label, legend_font)[0]);
       const double box_w = widest + 2.0 * pad + symbol;
       const double box_h = plotted * (detail::text_extent("Tgyf", legend_font)[1] + pad) + pad;
       const double x0 = left, y0 = bottom, x1 = W - right, y1 = H - top;
