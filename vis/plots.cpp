@@ -306,6 +306,9 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     if (p.style != PlotSeries::Style::Points) std::sort(p.pts.begin(), p.pts.end());
     prepared.push_back(std::move(p));
   }
+  // A series' legend entry. (vtkChartLegend leaves 3 px between a line
+  // sample and its label: a space keeps the thick lines off the text.)
+  auto legend_label = [](const Prepared& p) { return " " + p.label; };
   const auto xr = axis_range(xlo, xhi, o.log_x, o.x_range, true);
   const auto yr = axis_range(ylo, yhi, o.log_y, o.y_range, false, o.y_bounds);
 
@@ -419,9 +422,7 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       table->AddColumn(ya);
       vtkPlot* plot = chart->AddPlot(p.style == PlotSeries::Style::Points ? vtkChart::POINTS : vtkChart::LINE);
       plot->SetInputData(table, 0, 1);
-      // (vtkChartLegend leaves 3 px between a line sample and its label: a
-      // space keeps the thick lines off the text.)
-      plot->SetLabel(" " + p.label);
+      plot->SetLabel(legend_label(p));
       const Rgb c = palette::series(static_cast<int>(k));
       plot->SetColor(c.r8(), c.g8(), c.b8(), 255);
       plot->SetWidth(std::max(1.5f, font / 9.0f));
@@ -448,7 +449,7 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       const int pad = std::max(4, font / 4), symbol = static_cast<int>(std::lround(1.6 * font));
       int widest = 0;
       for (const Prepared& p : prepared)
-        if (!p.pts.empty()) widest = std::max(widest, detail::text_extent(" " + p.label, legend_font)[0]);
+        if (!p.pts.empty()) widest = std::max(widest, detail::text_extent(legend_label(p), legend_font)[0]);
       const double box_w = widest + 2.0 * pad + symbol;
       const double box_h = plotted * (detail::text_extent("Tgyf", legend_font)[1] + pad) + pad;
       const double x0 = left, y0 = bottom, x1 = W - right, y1 = H - top;
@@ -507,25 +508,25 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       view->GetRenderer()->AddActor2D(t);
     };
     const double plot_cx = left + 0.5 * (W - left - right), plot_cy = bottom + 0.5 * (H - bottom - top);
-    // An axis title no longer than its axis (a long one reached into the
-    // title band): the font shrinks as the plot title's does.
-    auto fitted = [&](const std::string& text, int length) {
-      int size = font;
-      while (size > 8 && detail::text_extent(text, size)[0] > length) --size;
+    // The font size, from `size` down to 8 px, at which `text` fits in
+    // `length` px: the title across the image, an axis title along its axis
+    // (a long one reached into the title band).
+    auto fitted = [&](const std::string& text, int size, int length, bool bold) {
+      while (size > 8 && detail::text_extent(text, size, bold)[0] > length) --size;
       return size;
     };
     if (!o.x_label.empty())
-      add_text(o.x_label, plot_cx, margin + 0.6 * font, fitted(o.x_label, W - left - right), false, 0);
+      add_text(o.x_label, plot_cx, margin + 0.6 * font, fitted(o.x_label, font, W - left - right, false), false, 0);
     if (!o.y_label.empty())
-      add_text(o.y_label, margin + 0.6 * font, plot_cy, fitted(o.y_label, H - bottom - top), false, 90);
+      add_text(o.y_label, margin + 0.6 * font, plot_cy, fitted(o.y_label, font, H - bottom - top, false), false,
+               90);
     // An empty plot says so (every value null, e.g. heap C before any grain
     // reached the collecting floor), rather than look like a failed drawing.
     if (plotted == 0) add_text("no data: every value is null or not finite", plot_cx, plot_cy, font, false, 0);
     if (!o.title.empty()) {
       vtkNew<vtkTextActor> title;
       title->SetInput(o.title.c_str());
-      int size = static_cast<int>(std::lround(1.05 * font));
-      while (size > 8 && detail::text_extent(o.title, size, true)[0] > W - 2 * margin) --size;
+      const int size = fitted(o.title, static_cast<int>(std::lround(1.05 * font)), W - 2 * margin, true);
       detail::style_text(title->GetTextProperty(), size, palette::text, true);
       title->GetTextProperty()->SetJustificationToCentered();
       title->GetTextProperty()->SetVerticalJustificationToTop();

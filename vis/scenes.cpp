@@ -380,11 +380,12 @@ Figure render_field(const FrameData& frame, const std::string& array, const Figu
   const bool log_scale = o.log_scale;
   if (log_scale && !(lo > 0)) lo = min_positive < 1e300 ? min_positive : hi * 1e-6;
   if (log_scale && !(hi > lo)) hi = lo * 10;
-  bool open_below = false;  // values below lo are drawn in its colour
-  if (log_scale && !o.range && hi > 0) {
-    const double floor_value = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9) - o.log_decades);
-    if (lo < floor_value) lo = floor_value, open_below = true;
-  }
+  // Values below a cut lo are drawn in its colour (on a log scale lo > 0
+  // and hi > lo here).
+  const bool cut = log_scale && !o.range;
+  const double log_floor = cut ? std::pow(10.0, std::ceil(std::log10(hi) - 1e-9) - o.log_decades) : 0.0;
+  const bool open_below = cut && lo < log_floor;
+  if (open_below) lo = log_floor;
   // Contact numbers on one scale from 0 to at least 6 (the triangular
   // lattice's), so that the colours of two frames or two runs compare and a
   // frame without contacts is the low end, not the top, of the bar.

@@ -19,6 +19,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -495,11 +496,13 @@ TEST(FrameAnalysis, ALimitBelowTheTimeReachedButBeforeTheEndingLookResumes) {
     ASSERT_EQ(stop, polygran::Run::Stop::interrupted);
     t = run.world().time();
   }
+  // The limit lies between the last look and t, more than half a step from
+  // both (within half a step of a look the look counts as reaching it).
   const double last_look = std::floor(t / kLooks) * kLooks;
-  ASSERT_GT(t - last_look, 2e-4) << "t = " << t << " s: too close to a look for this test";
+  ASSERT_GT(t - last_look, 4e-6) << "t = " << t << " s: interrupted at a look";
   std::ostringstream limit;
   limit.precision(17);
-  limit << last_look + 1e-4;
+  limit << last_look + std::min(1e-4, 0.5 * (t - last_look));
   {
     std::ifstream in(base / "interrupted" / "config.toml");
     std::string toml(std::istreambuf_iterator<char>(in), {});
