@@ -102,8 +102,9 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   // any grain left the box, there are no heaps to draw. The clogging figure
   // shows the last frame written before the clog was detected and, after
   // k_coh was set to 0, the first frame half a protocol.clog_time later (the
-  // arch giving way). Asked for by name, a figure that cannot be drawn is an
-  // error; under "all" it is left out.
+  // arch giving way): it needs the unclogging test (protocol.unclog), without
+  // which cohesion was never switched off. Asked for by name, a figure that
+  // cannot be drawn is an error; under "all" it is left out.
   std::optional<Run> opened;
   bool draw_crater = false, draw_clogging = false, crater_from_state = false;
   int clogged_frame = -1, released_frame = -1;
@@ -131,20 +132,30 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
         if (named(r, "crater") && !draw_crater)
           throw UsageError(run_dir.string() + ": cannot render the crater figure: " + why_not);
       }
-      if (wants(r, "clogging") && run.crater()) {  // a crater or a hopper
-        const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
-        if (p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining) {
-          draw_clogging = true;
-          const vis::ClogPanels panels =
-              vis::clogging_panels(series, p.clog_detected_time(), run.config().real("protocol.clog_time"));
-          clogged_frame = panels.clogged;
-          released_frame = panels.released;
+      if (wants(r, "clogging")) {
+        std::string why_not = "the run is a " + scene + ", which has no outlet";
+        if (run.crater()) {  // a crater or a hopper
+          const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
+          const bool clogged = p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining;
+          if (!clogged)
+            why_not = "the run did not clog";
+          else if (!run.config().boolean("protocol.unclog"))
+            why_not = "the run clogged at t = " + seconds_text(p.clog_detected_time()) +
+                      " with protocol.unclog = false, so k_coh was never set to 0 (the second panel); "
+                      "run it with --set protocol.unclog=true";
+          else
+            why_not.clear();
+          if (why_not.empty()) {
+            draw_clogging = true;
+            const vis::ClogPanels panels =
+                vis::clogging_panels(series, p.clog_detected_time(), run.config().real("protocol.clog_time"));
+            clogged_frame = panels.clogged;
+            released_frame = panels.released;
+          }
         }
+        if (named(r, "clogging") && !draw_clogging)
+          throw UsageError(run_dir.string() + ": cannot render the clogging figure: " + why_not);
       }
-      if (named(r, "clogging") && !draw_clogging)
-        throw UsageError(run_dir.string() + ": cannot render the clogging figure: " +
-                         (run.crater() ? std::string("the run did not clog")
-                                       : "the run is a " + scene + ", which has no outlet"));
     }
   }
   const bool has_outflow = fs::exists(run_dir / "outflow.csv");

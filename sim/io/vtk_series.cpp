@@ -20,6 +20,8 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -437,9 +439,22 @@ std::vector<PvdEntry> read_pvd(const fs::path& pvd) {
     if (!file || !t)
       throw std::runtime_error("'" + pvd.string() + "': DataSet entry " + std::to_string(k) + " has no " +
                                (file ? "timestep" : "file") + " attribute");
+    // The whole attribute must be the number: a damaged time read as 0 would
+    // be written back by the next resume and fold frames in ParaView.
+    auto where = [&] {
+      return "'" + pvd.string() + "': DataSet entry " + std::to_string(k) + " (file '" + file + "') has ";
+    };
     PvdEntry entry;
-    entry.timestep = std::strtod(t, nullptr);
-    entry.part = part ? std::atoi(part) : 0;
+    const char* t_end = t + std::strlen(t);
+    const auto [t_stop, t_error] = std::from_chars(t, t_end, entry.timestep);
+    if (t_error != std::errc() || t_stop != t_end || !std::isfinite(entry.timestep))
+      throw std::runtime_error(where() + "timestep=\"" + t + "\", expected a finite number (the time in s)");
+    if (part) {
+      const char* part_end = part + std::strlen(part);
+      const auto [part_stop, part_error] = std::from_chars(part, part_end, entry.part);
+      if (part_error != std::errc() || part_stop != part_end || entry.part < 0)
+        throw std::runtime_error(where() + "part=\"" + part + "\", expected a non-negative integer");
+    }
     entry.file = file;
     entries.push_back(std::move(entry));
   }
@@ -497,7 +512,7 @@ VtkSeries VtkSeries::resume(const fs::path& run_dir, int frames, VtkSeriesOption
     return series;
   }
   int listed = 0;
-  series.times_ = series.checked_times(frames, listed);
+  series.times_ = series.checked_times(frames, true, listed);
   // Drop the superseded frames from the list before deleting their files.
   if (listed != series.frame_count()) series.write_pvd();
   remove_frames_from(run_dir / "frames", series.frame_count());
@@ -507,12 +522,12 @@ VtkSeries VtkSeries::resume(const fs::path& run_dir, int frames, VtkSeriesOption
 VtkSeries VtkSeries::open(const fs::path& run_dir, VtkSeriesOptions options) {
   VtkSeries series(run_dir, options);
   int listed = 0;
-  series.times_ = series.checked_times(-1, listed);
+  series.times_ = series.checked_times(-1, false, listed);
   series.read_only_ = true;
   return series;
 }
 
-std::vector<double> VtkSeries::checked_times(int frames, int& listed) const {
+std::vector<double> VtkSeries::checked_times(int frames, bool files_present, int& listed) const {
   const fs::path pvd = pvd_path();
   std::error_code ec;
   const std::vector<PvdEntry> entries = read_pvd(pvd);
@@ -536,7 +551,7 @@ std::vector<double> VtkSeries::checked_times(int frames, int& listed) const {
                                  format_double(e.timestep) + ", expected part " + std::to_string(part) +
                                  " file '" + expected + "' at its frame's timestep " +
                                  format_double(entries[3 * k].timestep));
-      if (!fs::exists(run_dir_ / e.file, ec))
+      if (files_present && !fs::exists(run_dir_ / e.file, ec))
         throw std::runtime_error("frame file '" + (run_dir_ / e.file).string() +
                                  "', listed in '" + pvd.string() + "', is missing");
     }

@@ -97,8 +97,10 @@ class VtkSeries {
 
   // The series of run_dir as it lies on disk, for reading (analysis and
   // figures of a finished, interrupted or killed run): every listed frame,
-  // checked as resume() checks them, nothing dropped or deleted. Such a
-  // series refuses write_frame() (std::logic_error).
+  // its entries checked as resume() checks them, nothing dropped or deleted.
+  // Its files may be missing (old frames deleted to save space): a reader of
+  // a frame finds out, naming the file. Such a series refuses write_frame()
+  // (std::logic_error).
   static VtkSeries open(const std::filesystem::path& run_dir, VtkSeriesOptions options = {});
 
   VtkSeries(VtkSeries&&) noexcept;
@@ -128,9 +130,9 @@ class VtkSeries {
   VtkSeries(std::filesystem::path run_dir, VtkSeriesOptions options);
   void write_pvd() const;
   // The times of the first `frames` frames listed in series.pvd (-1: all),
-  // each checked to be this class's layout with its files present; `listed`
-  // is the number listed.
-  std::vector<double> checked_times(int frames, int& listed) const;
+  // each checked to be this class's layout, and with its files present if
+  // `files_present`; `listed` is the number listed.
+  std::vector<double> checked_times(int frames, bool files_present, int& listed) const;
 
   std::filesystem::path run_dir_;
   VtkSeriesOptions options_;

@@ -110,6 +110,12 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
     if (o.substr(0, o.find('=')) == spec.key)
       throw ConfigError("--set " + o + ": sets the key the sweep varies (--vary " + spec.key +
                         "=...), whose values would overrule it; expected the key in one of the two");
+  // A run is the same for any thread count, and a sweep sets its runs'
+  // threads from --parallel (which overruled the varied value unseen).
+  if (spec.key == "run.threads")
+    throw ConfigError("--vary run.threads: the thread count changes no result (a run is the same for any "
+                      "count) and a sweep sets its runs' threads from --parallel; expected a key that changes "
+                      "the run");
   // Every configuration first: a rejected value writes nothing.
   std::vector<Config> configs;
   SweepResult result;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -42,8 +43,26 @@ Result polygran(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
 }
 
+// Every test's files live under one folder per process. It is removed when
+// all of the process's tests passed and kept, named on stderr, when one failed,
+// so that a failure's configuration and output can be looked at.
+fs::path scratch_root() { return fs::temp_directory_path() / ("polygran_cli_" + std::to_string(getpid())); }
+
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (!fs::exists(scratch_root())) return;
+    if (::testing::UnitTest::GetInstance()->Passed())
+      fs::remove_all(scratch_root());
+    else
+      std::fprintf(stderr, "test_cli: the failed tests' files are kept in %s\n", scratch_root().c_str());
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kScratchCleanup =
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("polygran_cli_" + std::to_string(getpid())) / name;
+  const fs::path dir = scratch_root() / name;
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;
@@ -539,6 +558,18 @@ TEST(Cli, AnalyzeMeasuresWithTheAnalysisKeysOfTheRunFolder) {
   EXPECT_EQ(metric("floor_threshold"), 1.0);
   EXPECT_LE(metric("bin_width_A"), 0.25);
   EXPECT_GT(metric("bin_width_A"), 0.2);
+  // The checkpoint's state needs no frame file: with one deleted (old frames
+  // thinned to save space) the run is measured as before; only that frame,
+  // asked for, is an error naming its file.
+  const std::string measured = read(out / "metrics.json");
+  fs::remove(out / "frames" / "contacts_000001.vtp");
+  const Result thinned = polygran("analyze " + quote(out.string()));
+  EXPECT_EQ(thinned.exit_code, 0) << thinned.output;
+  EXPECT_EQ(read(out / "metrics.json"), measured);
+  const Result missing = polygran("analyze " + quote(out.string()) + " --frame 1");
+  EXPECT_EQ(missing.exit_code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("contacts_000001.vtp"), std::string::npos) << missing.output;
+  EXPECT_EQ(read(out / "metrics.json"), measured) << "a refused analysis leaves the metrics alone";
 }
 
 // A sweep interrupted in its first run (one run at a time) exits with 130
@@ -626,6 +657,15 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_EQ(overruled.exit_code, 2) << overruled.output;
   EXPECT_NE(overruled.output.find("--set law.k_coh=5: sets the key the sweep varies"), std::string::npos)
       << overruled.output;
+  // The thread count changes no result, and --parallel overruled it unseen
+  // (sweep.csv gave the value 1 for the run named run.threads=2).
+  const fs::path threads_out = scratch("sweep_threads");
+  const Result threads = polygran("sweep " + quote(cfg.string()) + " --vary run.threads=1,2 --out " +
+                                  quote(threads_out.string()));
+  EXPECT_EQ(threads.exit_code, 2) << threads.output;
+  EXPECT_NE(threads.output.find("--vary run.threads: the thread count changes no result"), std::string::npos)
+      << threads.output;
+  EXPECT_FALSE(fs::exists(threads_out));
   // A sweep analyses every run (its table is their metrics): a run set not to
   // be analysed is refused, whichever it is, before any run starts.
   const fs::path unanalysed_out = scratch("sweep_unanalysed");
@@ -787,6 +827,24 @@ figures = false
     const Result figure = polygran("render " + quote(hopper_out.string()) + " --what clogging");
     EXPECT_EQ(figure.exit_code, 0) << figure.output;
     EXPECT_TRUE(fs::exists(hopper_out / "figures" / "clogging.png"));
+  }
+  // Without the unclogging test the run ends at the clog and k_coh is never
+  // set to 0: there is no second panel, so the figure is left out of "all"
+  // and refused by name (it was drawn with the clogged frame twice, labelled
+  // "cohesion switched off").
+  std::string no_unclog = clogging_hopper;
+  no_unclog.replace(no_unclog.find("unclog = true"), std::string("unclog = true").size(), "unclog = false");
+  const auto [kept_out, kept] = run_named("clogging_hopper_kept", no_unclog);
+  ASSERT_EQ(kept.exit_code, 0) << kept.output;
+  ASSERT_NE(kept.output.find("clogged"), std::string::npos) << kept.output;
+  if (polygran("render --help").exit_code == 0) {
+    const Result by_name = polygran("render " + quote(kept_out.string()) + " --what clogging");
+    EXPECT_EQ(by_name.exit_code, 2) << by_name.output;
+    EXPECT_NE(by_name.output.find("protocol.unclog = false"), std::string::npos) << by_name.output;
+    const Result all = polygran("render " + quote(kept_out.string()));
+    EXPECT_EQ(all.exit_code, 0) << all.output;
+    EXPECT_TRUE(fs::exists(kept_out / "figures" / "layers.png"));
+    EXPECT_FALSE(fs::exists(kept_out / "figures" / "clogging.png"));
   }
 
   const std::string body = "[[free.particle]]\ncorners = 15\nradius = 0.5e-3\ncentre = [0.0, 0.0]\n";

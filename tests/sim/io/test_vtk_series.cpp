@@ -7,6 +7,9 @@
 #include <vtkStringArray.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <cstdlib>
 
 #include "core/world.h"
@@ -373,6 +376,56 @@ TEST(VtkSeries, ReadPvdGivesTheListedFramesExactly) {
   }
   EXPECT_EQ(entries[8].timestep, world.time());
 }
+
+// A damaged time or part in a .pvd is refused with the file, the entry and
+// what was expected: read as 0 (strtod, atoi), a resume wrote it back and
+// ParaView folded the frames onto one time.
+struct DamagedAttribute {
+  const char* name;
+  const char* written;  // the attribute as the series wrote it, e.g. part="1"
+  const char* damaged;
+  const char* quoted;    // the damaged attribute as the message quotes it
+  const char* expected;  // part of the message
+};
+class PvdAttribute : public ::testing::TestWithParam<DamagedAttribute> {};
+TEST_P(PvdAttribute, DamagedIsRefusedNamingTheFileTheEntryAndWhatWasExpected) {
+  const DamagedAttribute& a = GetParam();
+  const fs::path dir = scratch_dir() / a.name;
+  World world = test::make_pile({3, 2, 0.0, 1});
+  VtkSeries series = VtkSeries::create(dir);
+  for (int f = 0; f < 2; ++f) {
+    world.step();
+    series.write_frame(world);
+  }
+  std::string text;
+  {
+    std::ifstream in(series.pvd_path());
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = text.rfind(a.written);  // the last frame's entry
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, std::strlen(a.written), a.damaged);
+  std::ofstream(series.pvd_path(), std::ios::trunc) << text;
+  try {
+    read_pvd(series.pvd_path());
+    ADD_FAILURE() << a.damaged << " was read";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(series.pvd_path().string()), std::string::npos) << m;
+    EXPECT_NE(m.find("DataSet entry"), std::string::npos) << m;
+    EXPECT_NE(m.find(a.quoted), std::string::npos) << m;
+    EXPECT_NE(m.find(a.expected), std::string::npos) << m;
+  }
+}
+INSTANTIATE_TEST_SUITE_P(
+    VtkSeries, PvdAttribute,
+    ::testing::Values(
+        DamagedAttribute{"letters", "part=\"2\"", "part=\"two\"", "part=\"two\"", "a non-negative integer"},
+        DamagedAttribute{"negative_part", "part=\"2\"", "part=\"-2\"", "part=\"-2\"", "a non-negative integer"},
+        DamagedAttribute{"time_letters", "timestep=\"", "timestep=\"abc", "timestep=\"abc", "a finite number"},
+        DamagedAttribute{"time_trailing", "\" group", "s\" group", "s\", expected", "a finite number"},
+        DamagedAttribute{"time_nan", "timestep=\"", "timestep=\"nan", "timestep=\"nan", "a finite number"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(VtkSeries, EveryCompressionSettingReadsBackExactly) {
   World world = test::make_pile({5, 4, 0.0, 1});
