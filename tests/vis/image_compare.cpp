@@ -79,6 +79,11 @@ Comparison compare_with_baseline(const Figure& figure, const std::string& name,
     write_png(d->GetOutput(), diff);
     msg << "\n  baseline: " << baseline.string() << "\n  new:      " << fresh.string()
         << "\n  diff:     " << diff.string();
+  } else {
+    // The images of an earlier failure would show a failure that no longer is.
+    std::error_code ec;
+    fs::remove(fresh, ec);
+    fs::remove(diff, ec);
   }
   c.message = msg.str();
   return c;

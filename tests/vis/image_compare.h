@@ -19,8 +19,9 @@
 // On failure the new image and the difference image are written into
 // POLYGRAN_TEST_OUTPUT_DIR (the build tree, tests/vis/image-output/) as
 // <name>.png and <name>.diff.png, and both paths are printed with the
-// baseline's. POLYGRAN_UPDATE_BASELINES=1 in the environment (re)writes the
-// baselines instead of comparing.
+// baseline's; a comparison that passes removes them (they would tell of a
+// failure that no longer is). POLYGRAN_UPDATE_BASELINES=1 in the environment
+// (re)writes the baselines instead of comparing.
 #pragma once
 
 #include <string>

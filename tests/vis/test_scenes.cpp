@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <optional>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -858,7 +860,30 @@ TEST(Crater, WithoutRegionArrayFallsBackToLayers) {
 
 // ------------------------------------------------------ image comparison
 
+// POLYGRAN_UPDATE_BASELINES set to `value` (nullptr: unset) for a scope,
+// and as it was after it, so that a run updating the baselines goes on
+// updating them after this test.
+class UpdateBaselines {
+ public:
+  explicit UpdateBaselines(const char* value) {
+    if (const char* was = std::getenv(kName)) was_ = was;
+    set(value);
+  }
+  ~UpdateBaselines() { set(was_ ? was_->c_str() : nullptr); }
+  UpdateBaselines(const UpdateBaselines&) = delete;
+  UpdateBaselines& operator=(const UpdateBaselines&) = delete;
+
+ private:
+  static constexpr const char* kName = "POLYGRAN_UPDATE_BASELINES";
+  static void set(const char* value) {
+    if (value) setenv(kName, value, 1);
+    else unsetenv(kName);
+  }
+  std::optional<std::string> was_;
+};
+
 TEST(ImageCompare, FailureWritesNewAndDiffImagesAndUpdateRewritesBaseline) {
+  const UpdateBaselines comparing(nullptr);
   const auto dir = test::scratch_dir("compare");
   const std::string baselines = (dir / "baselines").string(), outputs = (dir / "out").string();
   FigureOptions o = small(200);
@@ -868,9 +893,10 @@ TEST(ImageCompare, FailureWritesNewAndDiffImagesAndUpdateRewritesBaseline) {
   EXPECT_FALSE(c.passed);
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "x.png"));
   // POLYGRAN_UPDATE_BASELINES=1 writes the baseline; then it matches.
-  setenv("POLYGRAN_UPDATE_BASELINES", "1", 1);
-  c = test::compare_with_baseline(a, "x", baselines, outputs);
-  unsetenv("POLYGRAN_UPDATE_BASELINES");
+  {
+    const UpdateBaselines updating("1");
+    c = test::compare_with_baseline(a, "x", baselines, outputs);
+  }
   EXPECT_TRUE(c.passed);
   ASSERT_TRUE(std::filesystem::exists(dir / "baselines" / "x.png"));
   c = test::compare_with_baseline(a, "x", baselines, outputs);
@@ -890,6 +916,11 @@ TEST(ImageCompare, FailureWritesNewAndDiffImagesAndUpdateRewritesBaseline) {
   // A different size fails too.
   o.width = 210;
   EXPECT_FALSE(test::compare_with_baseline(render_layers(heap_frame(), o), "x", baselines, outputs).passed);
+  // Passing again removes the failure's images.
+  c = test::compare_with_baseline(a, "x", baselines, outputs);
+  EXPECT_TRUE(c.passed) << c.message;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "x.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "x.diff.png"));
 }
 
 // ----------------------------------------------------------------- views

@@ -40,7 +40,7 @@ TEST(WorldAdapters, LiveWorldIsMeasuredThroughTheAdapters) {
   EXPECT_NEAR(mean_diameter(grains), 0.002, 1e-15);
   const std::vector<ContactSample> contacts =
       contact_samples(world.particles(), world.walls(), world.contacts(), world.wall_contacts());
-  ASSERT_GE(contacts.size(), 3u);  // the pair and the two grains on the floor
+  ASSERT_EQ(contacts.size(), 3u);  // the pair and the two grains on the floor
   int walls = 0;
   for (const ContactSample& c : contacts) {
     walls += c.with_wall();

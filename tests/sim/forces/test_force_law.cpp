@@ -167,6 +167,31 @@ TEST(ForceLaw, ElasticForceIsYoungsModulusTimesAreaOverCharacteristicLength) {
   }
 }
 
+// Each body's arm (centre of mass to force point) adds to the stiffness as
+// 1 / arm: 1 / l_c = (1 / r_i + 1 / r_j) / 4. The elastic force of arms
+// r_i != r_j is then the mean of the forces of the equal pairs (r_i, r_i) and
+// (r_j, r_j), in either order. (l_c = r_i + r_j agrees with it for equal
+// arms, the only ones the face contact above has, and fails here.)
+class UnequalArms : public ::testing::TestWithParam<double> {};
+TEST_P(UnequalArms, ElasticForceIsTheMeanOfTheEqualArmPairs) {
+  FaceContact c;
+  const ContactLaw law = testing::elastic_only();
+  const Overlap g = c.geometry();
+  const double r_i = 0.5 * c.side, r_j = GetParam() * r_i;
+  // Both centres on the normal through the force point, at their arms.
+  auto normal_force = [&](double arm_i, double arm_j) {
+    const BodyMotion i = c.body(g.contact_point.x() - arm_i, Vec2::Zero());
+    const BodyMotion j = c.body(g.contact_point.x() + arm_j, Vec2::Zero());
+    const auto f = both_orders(g, i, j, law);
+    EXPECT_NEAR(f[0].normal_force, f[1].normal_force, kRounding * f[0].normal_force);
+    return f[0].normal_force;
+  };
+  const double mean = 0.5 * (normal_force(r_i, r_i) + normal_force(r_j, r_j));
+  EXPECT_NEAR(normal_force(r_i, r_j), mean, kRounding * mean);
+  EXPECT_NEAR(normal_force(r_j, r_i), mean, kRounding * mean);
+}
+INSTANTIATE_TEST_SUITE_P(ForceLaw, UnequalArms, ::testing::Values(1.5, 3.0, 10.0));
+
 TEST(ForceLaw, CohesionIsKcohTimesContactLengthAndAttracts) {
   FaceContact c;
   ContactLaw law = testing::elastic_only();

@@ -25,6 +25,7 @@ using testing::ngon_at;
 struct RockingCase {
   int corners;
   double rest_within;  // s
+  double window;       // s: longer than a swing, several within the rocking
 };
 
 class RockingPolygon : public ::testing::TestWithParam<RockingCase> {};
@@ -50,7 +51,7 @@ TEST_P(RockingPolygon, ComesToRestOnAFaceWithSwingsThatNeverGrow) {
   // far below the protocol's default rest criterion (1e-9 J) and far above
   // the jitter of a polygon lying on a floor (1e-17 J).
   constexpr double kRest = 1e-14;  // J
-  const double window = 0.1;  // s: several swings
+  const double window = c.window;
   const int steps_per_window = static_cast<int>(std::lround(window / s.dt));
   std::vector<double> peak;
   double at_rest_since = -1.0;
@@ -66,8 +67,11 @@ TEST_P(RockingPolygon, ComesToRestOnAFaceWithSwingsThatNeverGrow) {
   ASSERT_GE(peak.size(), 2u);
   // Each window's largest kinetic energy after the fall at most the one
   // before, as long as it rocks.
-  for (std::size_t k = 2; k < peak.size() && peak[k - 1] > kRest; ++k)
+  int compared = 0;
+  for (std::size_t k = 2; k < peak.size() && peak[k - 1] > kRest; ++k, ++compared)
     EXPECT_LE(peak[k], peak[k - 1] * (1.0 + 1e-9)) << "window " << k << " of " << window << " s";
+  // The law is checked over several windows, not vacuously.
+  EXPECT_GE(compared, 3) << "windows of " << window << " s compared while it rocks";
   ASSERT_GT(at_rest_since, 0.0) << "still moving at t = " << w.time() << " s, largest kinetic energy of the last "
                                 << window << " s: " << peak.back() << " J";
   EXPECT_LE(at_rest_since, c.rest_within);
@@ -81,7 +85,8 @@ TEST_P(RockingPolygon, ComesToRestOnAFaceWithSwingsThatNeverGrow) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corners, RockingPolygon,
-                         ::testing::Values(RockingCase{4, 0.5}, RockingCase{7, 0.6}, RockingCase{15, 2.5}),
+                         ::testing::Values(RockingCase{4, 0.5, 0.01}, RockingCase{7, 0.6, 0.02},
+                                           RockingCase{15, 2.5, 0.1}),
                          [](const ::testing::TestParamInfo<RockingCase>& i) {
                            return std::to_string(i.param.corners) + "_corners";
                          });

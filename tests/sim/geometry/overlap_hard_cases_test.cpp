@@ -101,17 +101,22 @@ TEST_P(HardCase, CornerDeepInsideTheOtherPolygon) {
   const double a = 0.5, b = 0.5, d = 0.375 * a, c = a - d + b;  // in units of s
   const Shape i = box(m, -a, -a, a, a);
   const Shape j = polygon(m, {{c - b, 0}, {c, -b}, {c + b, 0}, {c, b}});
-  const Overlap o = overlap(i.view(), j.view());
-  ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
-  EXPECT_EQ(o.crossing_count, 2);
-  const double perimeter = (2 * d + 2 * std::sqrt(2.0) * d) * s;
-  EXPECT_NEAR(o.overlap_area, d * d * s * s, tol.area(perimeter));
-  EXPECT_POINT_NEAR(o.overlap_centroid, apply(m, s * Vec2(a - d / 3, 0)), tol.point);
-  EXPECT_NEAR(o.contact_length, 2 * d * s, tol.length);
-  EXPECT_POINT_NEAR(o.contact_point, apply(m, s * Vec2(a, 0)), tol.point);
-  EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(1, 0)), tol.normal(2 * d * s));
-  EXPECT_POINT_NEAR(o.s1, apply(m, s * Vec2(a, -d)), tol.point);
-  EXPECT_POINT_NEAR(o.s2, apply(m, s * Vec2(a, d)), tol.point);
+  // (j, i): the normal turned, the contact line run the other way.
+  for (bool swapped : {false, true}) {
+    SCOPED_TRACE(swapped ? "j, i" : "i, j");
+    const Overlap o = swapped ? overlap(j.view(), i.view()) : overlap(i.view(), j.view());
+    ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
+    EXPECT_EQ(o.crossing_count, 2);
+    const double perimeter = (2 * d + 2 * std::sqrt(2.0) * d) * s;
+    EXPECT_NEAR(o.overlap_area, d * d * s * s, tol.area(perimeter));
+    EXPECT_POINT_NEAR(o.overlap_centroid, apply(m, s * Vec2(a - d / 3, 0)), tol.point);
+    EXPECT_NEAR(o.contact_length, 2 * d * s, tol.length);
+    EXPECT_POINT_NEAR(o.contact_point, apply(m, s * Vec2(a, 0)), tol.point);
+    EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(swapped ? -1 : 1, 0)), tol.normal(2 * d * s));
+    const Vec2 low = apply(m, s * Vec2(a, -d)), high = apply(m, s * Vec2(a, d));
+    EXPECT_POINT_NEAR(o.s1, swapped ? high : low, tol.point);
+    EXPECT_POINT_NEAR(o.s2, swapped ? low : high, tol.point);
+  }
 }
 
 // Parallel edges that are not collinear.
@@ -130,16 +135,21 @@ TEST_P(HardCase, ParallelEdgesOffsetByLessThanASide) {
   const double d = 0.25, e = 0.125;
   const Shape i = box(m, 0, 0, 1, 1);
   const Shape j = box(m, 1 - d, e, 2 - d, 1 + e);
-  const Overlap o = overlap(i.view(), j.view());
-  ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
-  EXPECT_EQ(o.crossing_count, 2);
-  const double L = std::hypot(d, 1 - e);
-  EXPECT_NEAR(o.overlap_area, d * (1 - e) * s * s, tol.area(2 * (d + 1 - e) * s));
-  EXPECT_NEAR(o.contact_length, L * s, tol.length);
-  EXPECT_POINT_NEAR(o.contact_point, apply(m, s * Vec2(1 - d / 2, (1 + e) / 2)), tol.point);
-  EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(1 - e, d) / L), tol.normal(L * s));
-  EXPECT_POINT_NEAR(o.s1, apply(m, s * Vec2(1, e)), tol.point);
-  EXPECT_POINT_NEAR(o.s2, apply(m, s * Vec2(1 - d, 1)), tol.point);
+  // (j, i): the normal turned, the contact line run the other way.
+  for (bool swapped : {false, true}) {
+    SCOPED_TRACE(swapped ? "j, i" : "i, j");
+    const Overlap o = swapped ? overlap(j.view(), i.view()) : overlap(i.view(), j.view());
+    ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
+    EXPECT_EQ(o.crossing_count, 2);
+    const double L = std::hypot(d, 1 - e);
+    EXPECT_NEAR(o.overlap_area, d * (1 - e) * s * s, tol.area(2 * (d + 1 - e) * s));
+    EXPECT_NEAR(o.contact_length, L * s, tol.length);
+    EXPECT_POINT_NEAR(o.contact_point, apply(m, s * Vec2(1 - d / 2, (1 + e) / 2)), tol.point);
+    EXPECT_POINT_NEAR(o.normal, turn(m, (swapped ? -1.0 : 1.0) * Vec2(1 - e, d) / L), tol.normal(L * s));
+    const Vec2 first = apply(m, s * Vec2(1, e)), second = apply(m, s * Vec2(1 - d, 1));
+    EXPECT_POINT_NEAR(o.s1, swapped ? second : first, tol.point);
+    EXPECT_POINT_NEAR(o.s2, swapped ? first : second, tol.point);
+  }
 }
 
 // Collinear edges: two squares side by side, bottom (and top) edges collinear.
@@ -174,10 +184,12 @@ TEST_P(HardCase, CollinearEdgesCrossAtTheMiddleOfTheSharedSegments) {
 // (1, 1). The overlap has zero area: separate, no contact (and so no force).
 TEST_P(TouchingCase, TouchingAtACornerIsSeparate) {
   const Motion& m = GetParam();
-  const Overlap o = overlap(box(m, 0, 0, 1, 1).view(), box(m, 1, 1, 2, 2).view());
-  EXPECT_EQ(o.status, OverlapStatus::separate) << describe(o);
-  EXPECT_EQ(o.overlap_area, 0.0);
-  EXPECT_EQ(o.contact_length, 0.0);
+  const Shape i = box(m, 0, 0, 1, 1), j = box(m, 1, 1, 2, 2);
+  for (const Overlap& o : {overlap(i.view(), j.view()), overlap(j.view(), i.view())}) {
+    EXPECT_EQ(o.status, OverlapStatus::separate) << describe(o);
+    EXPECT_EQ(o.overlap_area, 0.0);
+    EXPECT_EQ(o.contact_length, 0.0);
+  }
 }
 
 // A corner touching an edge: the diamond with left corner (1, 1/2) on the
@@ -229,13 +241,16 @@ TEST_P(SliverCase, FacesOverlappingFarLessThanTheToleranceStillCross) {
       for (Vec2& x : ci) x = apply(m, x);
       for (Vec2& x : cj) x = apply(m, x);
       const Shape i = world_polygon(ci), j = world_polygon(cj);
-      const Overlap o = overlap(i.view(), j.view());
-      ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
-      EXPECT_EQ(o.crossing_count, 2);
-      EXPECT_NEAR(o.contact_length, l + realised / std::tan(2 * M_PI / n), 1e-9 * l);
-      EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(1, 0)), 1e-9);
-      // 1e-2: the faces' corners are rounded by ~eps r, 1e-4 of the smallest depth.
-      EXPECT_NEAR(o.overlap_area, l * realised, 1e-2 * l * realised);
+      for (bool swapped : {false, true}) {
+        SCOPED_TRACE(swapped ? "j, i" : "i, j");
+        const Overlap o = swapped ? overlap(j.view(), i.view()) : overlap(i.view(), j.view());
+        ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
+        EXPECT_EQ(o.crossing_count, 2);
+        EXPECT_NEAR(o.contact_length, l + realised / std::tan(2 * M_PI / n), 1e-9 * l);
+        EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(swapped ? -1 : 1, 0)), 1e-9);
+        // 1e-2: the faces' corners are rounded by ~eps r, 1e-4 of the smallest depth.
+        EXPECT_NEAR(o.overlap_area, l * realised, 1e-2 * l * realised);
+      }
     }
   }
 }
@@ -317,12 +332,15 @@ TEST_P(HardCase, ShiftedHexagramNormalFollowsTheCentres) {
   const double sin60 = std::sqrt(3.0) / 2;
   const Shape i = place(regular_polygon(3, R, 0.5 * M_PI), apply(m, Vec2::Zero()), rotation_of(m));
   const Shape j = place(regular_polygon(3, R, -0.5 * M_PI), apply(m, Vec2(e, 0)), rotation_of(m));
-  const Overlap o = overlap(i.view(), j.view());
-  ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
-  EXPECT_EQ(o.crossing_count, 6);
-  EXPECT_NEAR(o.overlap_area, (3 * rho * rho - g * g) / sin60, tol.area(6 * rho / sin60));
-  EXPECT_NEAR(o.contact_length, std::sqrt(3.0) * R, tol.length);
-  EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(1, 0)), tol.normal(e));
+  for (bool swapped : {false, true}) {
+    SCOPED_TRACE(swapped ? "j, i" : "i, j");
+    const Overlap o = swapped ? overlap(j.view(), i.view()) : overlap(i.view(), j.view());
+    ASSERT_EQ(o.status, OverlapStatus::overlapping) << describe(o);
+    EXPECT_EQ(o.crossing_count, 6);
+    EXPECT_NEAR(o.overlap_area, (3 * rho * rho - g * g) / sin60, tol.area(6 * rho / sin60));
+    EXPECT_NEAR(o.contact_length, std::sqrt(3.0) * R, tol.length);
+    EXPECT_POINT_NEAR(o.normal, turn(m, Vec2(swapped ? -1 : 1, 0)), tol.normal(e));
+  }
 }
 
 // More than two crossings with caps of different areas: overlap.h's

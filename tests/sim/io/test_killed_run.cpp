@@ -9,8 +9,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cstdlib>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -167,11 +167,13 @@ TEST(KilledRun, SeriesOnDiskStaysCompleteAndResumingGivesTheUninterruptedRun) {
   // files, renames, pvd rewrites and checkpoints; every fifth round kills it
   // within 40 ms of its start (during the resume itself), every fourth sends
   // SIGTERM (a clean stop with a checkpoint) instead of SIGKILL.
-  std::random_device device;
-  const unsigned seed = device();
+  // POLYGRAN_KILL_SEED=N draws the stops of a printed seed again (their
+  // moments in wall-clock time then land about where they landed).
+  const char* given = std::getenv("POLYGRAN_KILL_SEED");
+  const unsigned seed = given ? static_cast<unsigned>(std::stoul(given)) : std::random_device()();
   std::mt19937 rng(seed);
-  std::printf("[          ] reference run %.2f s; stops drawn from seed %u\n", straight.seconds,
-              seed);
+  std::printf("[          ] reference run %.2f s; stops drawn from seed %u (POLYGRAN_KILL_SEED=%u replays them)\n",
+              straight.seconds, seed, seed);
   const int kRounds = 10;
   int kills = 0, terms = 0, caught_mid_write = 0, listed = 0;
   for (int round = 0; round < kRounds; ++round) {

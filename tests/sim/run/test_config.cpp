@@ -2,6 +2,7 @@
 // the key, what was found and what was expected; the reference in docs/ is
 // the registry; the resolved configuration reads back to itself.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -186,7 +187,8 @@ TEST(Config, EveryShippedConfigurationParses) {
 }
 
 TEST(Run, RejectedConfigurationWritesNothing) {
-  const auto dir = std::filesystem::temp_directory_path() / "polygran_rejected_run";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("polygran_rejected_run_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   // Two polygons placed one inside the other: a configuration error, caught
   // before any file is written.
@@ -223,7 +225,8 @@ TEST(Run, AStartThatCannotWriteItsFilesLeavesTheFolderAsItWas) {
     return names;
   };
   for (const char* blocker : {"frames", "config.toml"}) {
-    const fs::path dir = fs::temp_directory_path() / ("polygran_blocked_run_" + std::string(blocker));
+    const fs::path dir =
+        fs::temp_directory_path() / ("polygran_blocked_run_" + std::string(blocker) + "_" + std::to_string(getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     if (std::string(blocker) == "frames") std::ofstream(dir / blocker) << "not a folder";

@@ -27,9 +27,12 @@
 #include <iterator>
 #include <sstream>
 #include "scenes/draining.h"
+#include "../../support/scratch_dir.h"
 
 namespace polygran {
 namespace {
+
+using testing::ScratchDir;
 
 Config tiny_crater(const std::vector<std::string>& extra = {}) {
   std::vector<std::string> sets = {"crater.box_width=10", "crater.fill_height=5", "crater.outlet_width=4",
@@ -173,8 +176,8 @@ namespace {
 // live state it was written from (the same code on data read back).
 TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
   const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
-  const auto dir = std::filesystem::temp_directory_path() / ("polygran_frame_analysis_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const ScratchDir scratch("frame_analysis");
+  const auto& dir = scratch.path();
   polygran::Run run = polygran::Run::start(c, dir);
   ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
   const analysis::MetricList live = analyze_run(run);
@@ -210,7 +213,6 @@ TEST(FrameAnalysis, LastFrameReadBackMeasuresLikeTheLiveState) {
       EXPECT_FALSE(x.value.is_null()) << "the last frame's heaps";
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 // A frame shows the contacts of the state it shows: the frame written at the
@@ -222,8 +224,8 @@ TEST(Frames, NoContactWithAWallTheSameFrameShowsRemoved) {
   // that removes the stopper.
   const Config c = tiny_crater({"run.max_time=0.1", "output.figures=false", "output.analysis=false",
                                 "output.frame_interval=0.001", "protocol.check_interval=0.001"});
-  const auto dir = std::filesystem::temp_directory_path() / ("polygran_frames_walls_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const ScratchDir scratch("frames_walls");
+  const auto& dir = scratch.path();
   polygran::Run run = polygran::Run::start(c, dir);
   ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
   int removals_seen = 0;
@@ -248,7 +250,6 @@ TEST(Frames, NoContactWithAWallTheSameFrameShowsRemoved) {
     }
   }
   EXPECT_EQ(removals_seen, 1) << "the stopper is removed within the run, in one frame";
-  std::filesystem::remove_all(dir);
 }
 
 const nlohmann::json& value_of(const analysis::MetricList& m, const std::string& name) {
@@ -261,13 +262,12 @@ const nlohmann::json& value_of(const analysis::MetricList& m, const std::string&
 // The run's metrics; with `last_frame`, also `analyze --frame`'s of its last frame.
 analysis::MetricList metrics_of_finished_run(const Config& c, const std::string& name,
                                              analysis::MetricList* last_frame = nullptr) {
-  const auto dir = std::filesystem::temp_directory_path() / ("polygran_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const ScratchDir scratch(name);
+  const auto& dir = scratch.path();
   polygran::Run run = polygran::Run::start(c, dir);
   EXPECT_EQ(run.advance(), polygran::Run::Stop::finished);
   analysis::MetricList m = analyze_run(run);
   if (last_frame) *last_frame = analyze_frame(run, run.series().frame_count() - 1);
-  std::filesystem::remove_all(dir);
   return m;
 }
 
@@ -315,12 +315,11 @@ TEST(Hopper, EndsDrainedOnceEveryGrainHasLeft) {
   const Config c = parse_config("", "tiny_hopper",
                                 {"run.scene=\"hopper\"", "hopper.outlet_width=6", "hopper.fill_height=6",
                                  "run.max_time=1.5", "output.figures=false"});
-  const auto dir = std::filesystem::temp_directory_path() / ("polygran_hopper_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const ScratchDir scratch("hopper");
+  const auto& dir = scratch.path();
   polygran::Run run = polygran::Run::start(c, dir);
   ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
   const analysis::MetricList m = analyze_run(run);
-  std::filesystem::remove_all(dir);
   EXPECT_EQ(value_of(m, "discharged"), value_of(m, "particles"));
   EXPECT_EQ(value_of(m, "drained"), true);
   EXPECT_EQ(value_of(m, "time_limit_reached"), false);
@@ -342,9 +341,8 @@ TEST_P(TimeLimit, EndsOnTheStepNearestItWithFramesOnTheirGrid) {
                            "output.frame_interval=0.02", "protocol.static_hold=10", "output.figures=false"})
            : tiny_crater({"run.max_time=0.8", "output.frame_interval=0.02", "protocol.settle_hold=10",
                           "protocol.max_settle_time=10", "output.figures=false"});
-  const auto dir = std::filesystem::temp_directory_path() / ("polygran_time_limit_" + GetParam() + "_" +
-                                                            std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const ScratchDir scratch("time_limit_" + GetParam());
+  const auto& dir = scratch.path();
   polygran::Run run = polygran::Run::start(c, dir);
   ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
   EXPECT_EQ(run.world().step_count(), 400000);
@@ -356,7 +354,6 @@ TEST_P(TimeLimit, EndsOnTheStepNearestItWithFramesOnTheirGrid) {
   if (!pile) {
     EXPECT_EQ(value_of(m, "time_limit_reached"), true);
   }
-  std::filesystem::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Experiments, TimeLimit, ::testing::Values("pile", "crater"));
@@ -378,8 +375,8 @@ TEST(FrameAnalysis, APilesContactStatisticsUseTheCratersKeyNames) {
 // carries no contact details) and at the end (whose checkpoint carries them).
 TEST(FrameAnalysis, ARunAnalysesFromItsCheckpointAsFromItsLiveState) {
   const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
-  const auto dir = std::filesystem::temp_directory_path() / ("polygran_saved_analysis_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const ScratchDir scratch("saved_analysis");
+  const auto& dir = scratch.path();
   auto expect_same = [](const analysis::MetricList& a, const analysis::MetricList& b) {
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
@@ -405,7 +402,6 @@ TEST(FrameAnalysis, ARunAnalysesFromItsCheckpointAsFromItsLiveState) {
   const polygran::Run finished = polygran::Run::resume(dir);
   ASSERT_TRUE(finished.world().wall_contacts().has_details());
   expect_same(live, analyze_run(finished));
-  std::filesystem::remove_all(dir);
 }
 
 // A run killed right after it started, before its first periodic
@@ -414,8 +410,8 @@ TEST(FrameAnalysis, ARunAnalysesFromItsCheckpointAsFromItsLiveState) {
 TEST(FrameAnalysis, ARunStoppedBeforeItsFirstPeriodicCheckpointResumes) {
   namespace fs = std::filesystem;
   const Config c = tiny_crater({"run.max_time=0.05", "output.figures=false"});
-  const auto base = fs::temp_directory_path() / ("polygran_early_kill_" + std::to_string(getpid()));
-  fs::remove_all(base);
+  const ScratchDir scratch("early_kill");
+  const auto& base = scratch.path();
   polygran::Run whole = polygran::Run::start(c, base / "whole");
   ASSERT_EQ(whole.advance(), polygran::Run::Stop::finished);
   {
@@ -428,7 +424,6 @@ TEST(FrameAnalysis, ARunStoppedBeforeItsFirstPeriodicCheckpointResumes) {
   EXPECT_GT(resumed.world().step_count(), 1000);
   EXPECT_EQ(state_hash(resumed.world()), state_hash(whole.world()));
   EXPECT_EQ(resumed.series().frame_count(), whole.series().frame_count());
-  fs::remove_all(base);
 }
 
 // config.toml edited between the start and a resume: a key that shaped the
@@ -437,8 +432,8 @@ TEST(FrameAnalysis, ARunStoppedBeforeItsFirstPeriodicCheckpointResumes) {
 TEST(FrameAnalysis, ResumeRefusesAConfigurationThatDiffersFromTheRunsStart) {
   namespace fs = std::filesystem;
   const Config c = tiny_crater({"run.max_time=0.01", "output.figures=false", "law.k_coh=5000"});
-  const auto dir = fs::temp_directory_path() / ("polygran_edited_config_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const ScratchDir scratch("edited_config");
+  const auto& dir = scratch.path();
   { const polygran::Run started = polygran::Run::start(c, dir); }
   const auto read = [&]() {
     std::ifstream in(dir / "config.toml");
@@ -465,7 +460,6 @@ TEST(FrameAnalysis, ResumeRefusesAConfigurationThatDiffersFromTheRunsStart) {
   polygran::Run resumed = polygran::Run::resume(dir);
   ASSERT_EQ(resumed.advance(), polygran::Run::Stop::finished);
   EXPECT_NEAR(resumed.world().time(), 0.02, 0.5 * resumed.world().settings().dt);  // on to the new limit
-  fs::remove_all(dir);
 }
 
 // Looks come every protocol.check_interval, and the run ends at the first
@@ -482,8 +476,8 @@ TEST(FrameAnalysis, ALimitBelowTheTimeReachedButBeforeTheEndingLookResumes) {
     extra.insert(extra.end(), sets.begin(), sets.end());
     return tiny_crater(extra);
   };
-  const auto base = fs::temp_directory_path() / ("polygran_past_limit_" + std::to_string(getpid()));
-  fs::remove_all(base);
+  const ScratchDir scratch("past_limit");
+  const auto& base = scratch.path();
   double t = 0;
   {
     polygran::Run run = polygran::Run::start(with({"run.max_time=0.5"}), base / "interrupted");
@@ -517,7 +511,6 @@ TEST(FrameAnalysis, ALimitBelowTheTimeReachedButBeforeTheEndingLookResumes) {
   ASSERT_EQ(whole.advance(), polygran::Run::Stop::finished);
   EXPECT_GT(whole.world().time(), t) << "the run with the lower limit ends at the look after t";
   EXPECT_EQ(state_hash(resumed.world()), state_hash(whole.world()));
-  fs::remove_all(base);
 }
 
 // A checkpoint whose checksums hold but whose run state lacks a key (a
@@ -527,9 +520,8 @@ class RunStateKey : public ::testing::TestWithParam<const char*> {};
 TEST_P(RunStateKey, MissingIsACheckpointErrorNamingIt) {
   namespace fs = std::filesystem;
   const Config c = tiny_crater({"run.max_time=0.01", "output.figures=false"});
-  const auto dir = fs::temp_directory_path() /
-                   ("polygran_state_key_" + std::string(GetParam()) + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const ScratchDir scratch("state_key_" + std::string(GetParam()));
+  const auto& dir = scratch.path();
   { const polygran::Run started = polygran::Run::start(c, dir); }
   World w(c.world_settings());
   nlohmann::json state = nlohmann::json::parse(load_checkpoint(dir / "checkpoint.pgc", w));
@@ -544,7 +536,6 @@ TEST_P(RunStateKey, MissingIsACheckpointErrorNamingIt) {
     EXPECT_NE(m.find("checkpoint.pgc"), std::string::npos) << m;
     EXPECT_NE(m.find("'" + std::string(GetParam()) + "'"), std::string::npos) << m;
   }
-  fs::remove_all(dir);
 }
 INSTANTIATE_TEST_SUITE_P(Keys, RunStateKey, ::testing::Values("frames", "next_frame_time", "experiment"));
 
@@ -553,8 +544,8 @@ INSTANTIATE_TEST_SUITE_P(Keys, RunStateKey, ::testing::Values("frames", "next_fr
 TEST(FrameAnalysis, OpeningAKilledRunForReadingKeepsEveryFrame) {
   namespace fs = std::filesystem;
   const Config c = tiny_crater({"run.max_time=0.2", "output.figures=false"});
-  const auto dir = fs::temp_directory_path() / ("polygran_killed_open_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const ScratchDir scratch("killed_open");
+  const auto& dir = scratch.path();
   {
     polygran::Run run = polygran::Run::start(c, dir);
     run.write_checkpoint();  // at frame 1; the "kill" comes after the frames below
@@ -583,7 +574,6 @@ TEST(FrameAnalysis, OpeningAKilledRunForReadingKeepsEveryFrame) {
 
   const polygran::Run resumed = polygran::Run::resume(dir);
   EXPECT_EQ(resumed.series().frame_count(), 1);  // the later frames are superseded
-  fs::remove_all(dir);
 }
 
 }  // namespace
