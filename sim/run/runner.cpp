@@ -270,7 +270,7 @@ void Run::check_made_with(const Config& config, const fs::path& run_dir) {
   });
   if (changed.empty()) return;
   throw ConfigError(run_dir.string() + ": holds a run made with other settings:" + changed +
-                    "\nexpected the settings asked for now (all but run.threads and output.*); remove "
+                    "\nexpected the settings asked for now (all but run.threads, output.* and analysis.*); remove "
                     "the folder, or choose another output folder");
 }
 
