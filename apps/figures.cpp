@@ -100,11 +100,13 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   // metrics.json is; that of any other frame from the frame's files, as
   // `analyze --frame` measures it; before the stopper was removed, or before
   // any grain left the box, there are no heaps to draw. The clogging figure
-  // shows the last frame written before the clog was detected and, after
-  // k_coh was set to 0, the first frame half a protocol.clog_time later (the
-  // arch giving way): it needs the unclogging test (protocol.unclog), without
-  // which cohesion was never switched off. Asked for by name, a figure that
-  // cannot be drawn is an error; under "all" it is left out.
+  // shows the last frame written between the stopper's removal and the
+  // clog's detection and, after k_coh was set to 0, the first frame half a
+  // protocol.clog_time later (the arch giving way; the last frame if the run
+  // ended sooner): it needs the unclogging test (protocol.unclog), without
+  // which cohesion was never switched off, and both frames. Asked for by
+  // name, a figure that cannot be drawn is an error; under "all" it is left
+  // out.
   std::optional<Run> opened;
   bool draw_crater = false, draw_clogging = false, crater_from_state = false;
   int clogged_frame = -1, released_frame = -1;
@@ -143,15 +145,22 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
             why_not = "the run clogged at t = " + seconds_text(p.clog_detected_time()) +
                       " with protocol.unclog = false, so k_coh was never set to 0 (the second panel); "
                       "run it with --set protocol.unclog=true";
-          else
-            why_not.clear();
-          if (why_not.empty()) {
-            draw_clogging = true;
-            const vis::ClogPanels panels =
-                vis::clogging_panels(series, p.clog_detected_time(), run.config().real("protocol.clog_time"));
+          else {
+            const vis::ClogPanels panels = vis::clogging_panels(series, p.opening_time(), p.clog_detected_time(),
+                                                                run.config().real("protocol.clog_time"));
+            if (panels.clogged < 0)
+              why_not = "no frame was written between the stopper's removal at t = " +
+                        seconds_text(p.opening_time()) + " and the clog at t = " +
+                        seconds_text(p.clog_detected_time()) + " (a shorter output.frame_interval writes one)";
+            else if (panels.released < 0)
+              why_not = "no frame was written after k_coh was set to 0 at t = " +
+                        seconds_text(p.clog_detected_time()) + " (the run stopped before its next frame)";
+            else
+              why_not.clear();
             clogged_frame = panels.clogged;
             released_frame = panels.released;
           }
+          draw_clogging = why_not.empty();
         }
         if (named(r, "clogging") && !draw_clogging)
           throw UsageError(run_dir.string() + ": cannot render the clogging figure: " + why_not);
@@ -163,7 +172,21 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
     throw UsageError(run_dir.string() + ": cannot render the outflow figure: the run has no outflow.csv "
                      "(written by a crater or hopper run when it ends)");
 
+  // Every frame a figure reads is read, or for the animation its files looked
+  // for, before the first figure is written: a frame file missing (old
+  // frames deleted) leaves no figure behind.
   vis::FrameData frame = vis::load_frame(run_dir, index);
+  vis::FrameData clogged, released;
+  if (draw_clogging) {
+    clogged = vis::load_frame(run_dir, clogged_frame);
+    released = vis::load_frame(run_dir, released_frame);
+  }
+  if (wants(r, "animation"))
+    for (const vis::SeriesEntry& e : series)
+      for (const fs::path& file : {e.particles, e.contacts, e.walls})
+        if (!file.empty() && !fs::exists(file))
+          throw std::runtime_error(file.string() + ": no such frame file (listed in " +
+                                   (run_dir / "series.pvd").string() + "; the animation draws every frame)");
   auto save = [&](const vis::Figure& f, const std::string& name) {
     const fs::path p = out / name;
     fs::create_directories(out);
@@ -189,9 +212,7 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
     save(vis::render_crater(with_regions, overlay, options), "crater" + suffix + ".png");
   }
   if (draw_clogging)
-    save(vis::render_clogging(vis::load_frame(run_dir, clogged_frame), vis::load_frame(run_dir, released_frame),
-                              options),
-         "clogging.png");
+    save(vis::render_clogging(clogged, released, options), "clogging.png");
   if (wants(r, "outflow") && has_outflow) {
     vis::PlotOptions o;
     o.width = r.plot_width;

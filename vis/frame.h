@@ -46,19 +46,22 @@ FrameData load_frame(const std::filesystem::path& run_dir, int index);
 FrameData load_frame(const SeriesEntry& entry, const std::string& series = {});
 
 // The two panels of the clogging figure (paper Fig. 8), as indices into
-// `series`: `clogged`, the last frame written before the clog was detected at
-// `clog_detected_time` (s; the frame of the detecting step itself is written
-// after the protocol set k_coh to 0, so it is not one of the clogged
-// configuration); `released`, the first later frame at least half a
-// `clog_time` (s, the protocol's) after the detection, when the arch has had
-// time to give way, or the last frame if the run ended sooner. Throws
-// std::invalid_argument for an empty series.
+// `series`: `clogged`, the last frame written after the stopper was removed
+// at `opening_time` and before the clog was detected at `clog_detected_time`
+// (s; the frame of a step is written after the protocol acted on it, so the
+// frame of the opening step shows the outlet open and that of the detecting
+// step k_coh = 0); `released`, the first frame at least half a `clog_time`
+// (s, the protocol's) after the detection, when the arch has had time to give
+// way, or the last frame if the run ended sooner but after the detection.
+// Either is -1 when no frame qualifies (frames too far apart, or a run
+// interrupted before a frame after the clog). Throws std::invalid_argument
+// for an empty series.
 struct ClogPanels {
-  int clogged = 0;
-  int released = 0;
+  int clogged = -1;
+  int released = -1;
 };
-ClogPanels clogging_panels(const std::vector<SeriesEntry>& series, double clog_detected_time,
-                           double clog_time);
+ClogPanels clogging_panels(const std::vector<SeriesEntry>& series, double opening_time,
+                           double clog_detected_time, double clog_time);
 
 // Mean particle diameter, 2 x mean circumradius (cell array radius); from the
 // cells' bounding boxes if that array is absent; NaN without particles.

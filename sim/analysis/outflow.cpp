@@ -95,22 +95,27 @@ FlowStop detect_flow_stop(Span<double> t, Span<double> n_below, Span<double> n_a
     throw std::invalid_argument("detect_flow_stop: n_above must be empty or one value per time");
   FlowStop s;
   const std::size_t size = t.size();
+  // Flow is a new largest count below the floor, as the protocol counts it: a
+  // grain rocking across the floor line in the outlet moves n_below up and
+  // down and is no flow. `passed`: the largest count up to each sample.
+  std::vector<double> passed(n_below.begin(), n_below.end());
+  for (std::size_t k = 1; k < size; ++k) passed[k] = std::max(passed[k], passed[k - 1]);
   // Stops are looked for once the flow has started (the first sample above
   // the band about n_below(t_0)); if it never starts, from t_0.
   std::size_t first = 0;
   for (std::size_t k = 1; k < size; ++k)
-    if (std::abs(n_below[k] - n_below[0]) > criteria.tolerance) {
+    if (passed[k] - passed[0] > criteria.tolerance) {
       first = k;
       break;
     }
   for (std::size_t k = first; k < size; ++k) {
-    // The samples k .. j that stay within the band about n_below[k].
+    // The samples k .. j that stay within the band above passed[k].
     std::size_t j = k;
-    while (j + 1 < size && std::abs(n_below[j + 1] - n_below[k]) <= criteria.tolerance) ++j;
+    while (j + 1 < size && passed[j + 1] - passed[k] <= criteria.tolerance) ++j;
     if (t[j] - t[k] < criteria.hold_time) continue;
     s.stopped = true;
     s.t_stop = t[k];
-    s.count_at_stop = n_below[k];
+    s.count_at_stop = passed[k];
     if (!n_above.empty()) {
       double lowest = n_above[k];
       for (std::size_t q = k; q <= j; ++q) lowest = std::min(lowest, n_above[q]);

@@ -75,7 +75,7 @@ struct FlowStop {
   bool clogged = false;
   bool resumed = false;
   double t_stop = kNaN;       // s, start of the first window without flow
-  double count_at_stop = kNaN;  // n_below(t_stop)
+  double count_at_stop = kNaN;  // the largest n_below up to t_stop
   double above_at_stop = kNaN;  // min n_above over the window
 };
 

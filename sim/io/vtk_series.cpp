@@ -398,6 +398,20 @@ vtkSmartPointer<vtkPolyData> walls_part(const World& world) {
   return pd;
 }
 
+// `text` as one number of type T, XML white space around it and a leading
+// '+' allowed (std::from_chars takes neither).
+template <class T>
+bool parse_whole(const char* text, T& value) {
+  const char* begin = text;
+  const char* end = text + std::strlen(text);
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  while (begin < end && space(*begin)) ++begin;
+  while (end > begin && space(end[-1])) --end;
+  if (begin < end && *begin == '+' && ++begin < end && *begin == '-') return false;
+  const auto [stop, error] = std::from_chars(begin, end, value);
+  return error == std::errc() && stop == end && begin < end;
+}
+
 }  // namespace
 
 struct VtkSeries::Writers {
@@ -439,22 +453,17 @@ std::vector<PvdEntry> read_pvd(const fs::path& pvd) {
     if (!file || !t)
       throw std::runtime_error("'" + pvd.string() + "': DataSet entry " + std::to_string(k) + " has no " +
                                (file ? "timestep" : "file") + " attribute");
-    // The whole attribute must be the number: a damaged time read as 0 would
-    // be written back by the next resume and fold frames in ParaView.
+    // The whole attribute must be the number (spaces around it and a '+'
+    // aside): a damaged time read as 0 would be written back by the next
+    // resume and fold frames in ParaView.
     auto where = [&] {
       return "'" + pvd.string() + "': DataSet entry " + std::to_string(k) + " (file '" + file + "') has ";
     };
     PvdEntry entry;
-    const char* t_end = t + std::strlen(t);
-    const auto [t_stop, t_error] = std::from_chars(t, t_end, entry.timestep);
-    if (t_error != std::errc() || t_stop != t_end || !std::isfinite(entry.timestep))
+    if (!parse_whole(t, entry.timestep) || !std::isfinite(entry.timestep))
       throw std::runtime_error(where() + "timestep=\"" + t + "\", expected a finite number (the time in s)");
-    if (part) {
-      const char* part_end = part + std::strlen(part);
-      const auto [part_stop, part_error] = std::from_chars(part, part_end, entry.part);
-      if (part_error != std::errc() || part_stop != part_end || entry.part < 0)
-        throw std::runtime_error(where() + "part=\"" + part + "\", expected a non-negative integer");
-    }
+    if (part && (!parse_whole(part, entry.part) || entry.part < 0))
+      throw std::runtime_error(where() + "part=\"" + part + "\", expected a non-negative integer");
     entry.file = file;
     entries.push_back(std::move(entry));
   }

@@ -132,7 +132,7 @@ std::vector<KeySpec> make_registry() {
       real("protocol.max_settle_time", 1.0, 0.0, kInf, "s", "The stopper is removed at the latest then."),
       real("protocol.static_hold", 0.05, 0.0, kInf, "s", "Time at rest after which a run is static and ends."),
       real("protocol.clog_time", 0.1, 0.0, kInf, "s",
-           "Time without outflow (the count of particles below the floor unchanged), with material over the outlet, "
+           "Time without outflow (no new largest count of particles below the floor: a grain rocking across the floor line is no flow), with material over the outlet, "
            "after which the outlet counts as clogged (at rest for protocol.static_hold with material over "
            "the outlet is a clog too). With protocol.unclog the flow must resume within twice this time "
            "after k_coh = 0, else the outcome is still_clogged.", true),

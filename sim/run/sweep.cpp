@@ -110,12 +110,12 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
     if (o.substr(0, o.find('=')) == spec.key)
       throw ConfigError("--set " + o + ": sets the key the sweep varies (--vary " + spec.key +
                         "=...), whose values would overrule it; expected the key in one of the two");
-  // A run is the same for any thread count, and a sweep sets its runs'
-  // threads from --parallel (which overruled the varied value unseen).
+  // A run is the same for any thread count, and with --parallel above 1 a
+  // sweep runs each run on one thread (which overruled the varied value unseen).
   if (spec.key == "run.threads")
     throw ConfigError("--vary run.threads: the thread count changes no result (a run is the same for any "
-                      "count) and a sweep sets its runs' threads from --parallel; expected a key that changes "
-                      "the run");
+                      "count), and with --parallel above 1 each run takes one thread; expected a key that "
+                      "changes the run");
   // Every configuration first: a rejected value writes nothing.
   std::vector<Config> configs;
   SweepResult result;
@@ -185,11 +185,15 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
         // above) continues: whether it finished is its checkpoint's to say (a
         // metrics.json may come from `analyze` of an interrupted run).
         const bool earlier = fs::exists(r.dir / "checkpoint.pgc");
-        // The keys that may differ (run.threads, output.*) take the values
-        // asked for now, as an edited config.toml does for `resume`.
+        // The keys that may differ (run.threads, output.*, analysis.*) take
+        // the values asked for now, as an edited config.toml does for `resume`.
         if (earlier) write_file_atomically(r.dir / "config.toml", to_toml(configs[k]));
-        Run run = earlier ? Run::resume(r.dir) : Run::start(configs[k], r.dir);
-        if (run.experiment().done() && fs::exists(r.dir / "metrics.json")) {
+        // A finished run is only measured again: opened for reading, it
+        // needs no frame file (old frames may have been deleted).
+        Run run = earlier ? Run::open(r.dir) : Run::start(configs[k], r.dir);
+        const bool kept = earlier && run.experiment().done() && fs::exists(r.dir / "metrics.json");
+        if (earlier && !kept) run = Run::resume(r.dir);
+        if (kept) {
           // Measured again: its [analysis] keys may be new.
           analyze_run(run);
           r.finished = true;

@@ -58,7 +58,10 @@ void DrainingProtocol::after_step(World& world) {
   t_.push_back(t);
   below_.push_back(below);
   above_.push_back(above);
-  if (below != last_below_) {
+  // Outflow is a new largest count below the floor. A grain glued to an edge
+  // of the outlet, rocking across the floor line, moves the count up and down
+  // and is no flow: counted as one, it hid a clog for as long as it rocked.
+  if (below > last_below_) {
     last_below_ = below;
     last_outflow_time_ = t;
   }

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,6 +18,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include "../support/scratch_dir.h"
 
 extern char** environ;
 
@@ -43,23 +44,12 @@ Result polygran(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
 }
 
-// Every test's files live under one folder per process. It is removed when
-// all of the process's tests passed and kept, named on stderr, when one failed,
-// so that a failure's configuration and output can be looked at.
+// Every test's files live under one folder per process, removed when all of
+// the process's tests passed and kept when one failed, so that a failure's
+// configuration and output can be looked at.
 fs::path scratch_root() { return fs::temp_directory_path() / ("polygran_cli_" + std::to_string(getpid())); }
-
-class ScratchCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (!fs::exists(scratch_root())) return;
-    if (::testing::UnitTest::GetInstance()->Passed())
-      fs::remove_all(scratch_root());
-    else
-      std::fprintf(stderr, "test_cli: the failed tests' files are kept in %s\n", scratch_root().c_str());
-  }
-};
 [[maybe_unused]] ::testing::Environment* const kScratchCleanup =
-    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+    ::testing::AddGlobalTestEnvironment(new polygran::testing::RemoveScratchRootOnSuccess(scratch_root()));
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = scratch_root() / name;
@@ -635,6 +625,13 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
   EXPECT_NE(again.output.find("law.k_coh=0: kept (already finished)"), std::string::npos) << again.output;
   EXPECT_NE(again.output.find("law.k_coh=2e3: kept (already finished)"), std::string::npos) << again.output;
   EXPECT_EQ(read(out / "sweep.csv"), first_table);
+  // A finished run whose old frames were deleted is measured again all the
+  // same: it is only read.
+  fs::remove(out / "law.k_coh=0" / "frames" / "contacts_000001.vtp");
+  const Result thinned = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,2e3 --out " + quote(out.string()));
+  ASSERT_EQ(thinned.exit_code, 0) << thinned.output;
+  EXPECT_NE(thinned.output.find("law.k_coh=0: kept (already finished)"), std::string::npos) << thinned.output;
+  EXPECT_EQ(read(out / "sweep.csv"), first_table);
   // Run again with other settings: refused before anything is written,
   // naming the key; the runs and the table untouched.
   const std::string run_config = read(out / "law.k_coh=0" / "config.toml");
@@ -811,6 +808,7 @@ unclog = true
 max_settle_time = 0.01
 clog_time = 0.005
 [output]
+frame_interval = 0.002
 figures = false
 )";
   const auto [slow_out, slow] = run_named("slow_looks", slow_looks);
@@ -845,6 +843,20 @@ figures = false
     EXPECT_EQ(all.exit_code, 0) << all.output;
     EXPECT_TRUE(fs::exists(kept_out / "figures" / "layers.png"));
     EXPECT_FALSE(fs::exists(kept_out / "figures" / "clogging.png"));
+  }
+  // With the default frames (every 0.02 s) none lies between the opening
+  // (0.01 s) and the clog (0.015 s): the first panel would be the filling
+  // with the stopper in place, so the figure is refused, saying why.
+  std::string sparse = clogging_hopper;
+  sparse.erase(sparse.find("frame_interval = 0.002\n"), std::string("frame_interval = 0.002\n").size());
+  const auto [sparse_out, sparse_run] = run_named("clogging_hopper_sparse", sparse);
+  ASSERT_EQ(sparse_run.exit_code, 0) << sparse_run.output;
+  if (polygran("render --help").exit_code == 0) {
+    const Result by_name = polygran("render " + quote(sparse_out.string()) + " --what clogging");
+    EXPECT_EQ(by_name.exit_code, 2) << by_name.output;
+    EXPECT_NE(by_name.output.find("no frame was written between the stopper's removal"), std::string::npos)
+        << by_name.output;
+    EXPECT_FALSE(fs::exists(sparse_out / "figures"));
   }
 
   const std::string body = "[[free.particle]]\ncorners = 15\nradius = 0.5e-3\ncentre = [0.0, 0.0]\n";
@@ -888,6 +900,17 @@ TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
     EXPECT_EQ(r.exit_code, 2) << kind << "\n" << r.output;
     EXPECT_FALSE(fs::exists(out / "figures")) << kind;
   }
+  // A frame file missing (old frames deleted) that a figure of the request
+  // reads: the error names it before any figure is written (the layers
+  // figure was written, then the animation stopped at the missing frame).
+  const fs::path first = out / "frames" / "contacts_000000.vtp";
+  const std::string first_bytes = read(first);
+  fs::remove(first);
+  const Result thinned = polygran("render " + quote(out.string()) + " --what layers,animation");
+  EXPECT_EQ(thinned.exit_code, 1) << thinned.output;
+  EXPECT_NE(thinned.output.find("contacts_000000.vtp: no such frame file"), std::string::npos) << thinned.output;
+  EXPECT_FALSE(fs::exists(out / "figures"));
+  std::ofstream(first, std::ios::binary) << first_bytes;
   const fs::path frame = out / "frames" / "particles_000001.vtp";
   const std::string bytes = read(frame);
   std::ofstream(frame, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);

@@ -35,14 +35,22 @@ Comparison compare_with_baseline(const Figure& figure, const std::string& name,
   const fs::path baseline = fs::path(baselines) / (name + ".png");
   const fs::path fresh = fs::path(outputs) / (name + ".png");
   const fs::path diff = fs::path(outputs) / (name + ".diff.png");
+  // The images of an earlier failure would tell of a failure that no longer is.
+  auto remove_failure_images = [&] {
+    std::error_code ec;
+    fs::remove(fresh, ec);
+    fs::remove(diff, ec);
+  };
   const char* update = std::getenv("POLYGRAN_UPDATE_BASELINES");
   if (update != nullptr && std::string(update) == "1") {
     write_png(figure.image, baseline);
+    remove_failure_images();
     c.passed = true;
     c.message = "baseline written: " + baseline.string();
     return c;
   }
   if (!fs::exists(baseline)) {
+    remove_failure_images();
     write_png(figure.image, fresh);
     c.message = "no baseline " + baseline.string() + "; new image: " + fresh.string() +
                 " (look at it, then run with POLYGRAN_UPDATE_BASELINES=1 to adopt it)";
@@ -56,6 +64,7 @@ Comparison compare_with_baseline(const Figure& figure, const std::string& name,
   const int* nd = figure.image->GetDimensions();
   std::ostringstream msg;
   if (bd[0] != nd[0] || bd[1] != nd[1] || base->GetNumberOfScalarComponents() != 3) {
+    remove_failure_images();  // no difference image to go with this one
     write_png(figure.image, fresh);
     msg << "size " << nd[0] << "x" << nd[1] << " differs from the baseline's " << bd[0] << "x"
         << bd[1] << " (components " << base->GetNumberOfScalarComponents() << ")\n  baseline: "
@@ -80,10 +89,7 @@ Comparison compare_with_baseline(const Figure& figure, const std::string& name,
     msg << "\n  baseline: " << baseline.string() << "\n  new:      " << fresh.string()
         << "\n  diff:     " << diff.string();
   } else {
-    // The images of an earlier failure would show a failure that no longer is.
-    std::error_code ec;
-    fs::remove(fresh, ec);
-    fs::remove(diff, ec);
+    remove_failure_images();
   }
   c.message = msg.str();
   return c;

@@ -228,8 +228,11 @@ INSTANTIATE_TEST_SUITE_P(Plateaus, ClogJudgedOverThePlateau,
                                            std::vector<double>{5, 5, 5, 5, 5, 0},  // the arch let go at the end
                                            std::vector<double>{5, 4, 3, 3, 4, 5}));  // a clog throughout
 
-TEST(FlowStop, ToleranceIgnoresSingleParticleJitter) {
-  // A plateau at 50 with +-1 jitter (a grain bouncing across y_floor).
+// A grain rocking across y_floor in the outlet (glued to its edge) moves the
+// count up and down: only a new largest count is flow, so the plateau at 50
+// with +-1 jitter is a stop from the first 51 on (it was flow at every rise,
+// and the clog went unseen); a tolerance of one grain starts it at the 50.
+TEST(FlowStop, AGrainRockingAcrossTheFloorLineIsNoFlow) {
   Series s;
   for (int k = 0; k <= 100; ++k) {
     s.t.push_back(k * 0.01);
@@ -238,12 +241,17 @@ TEST(FlowStop, ToleranceIgnoresSingleParticleJitter) {
   }
   ClogCriteria c;
   c.hold_time = 0.5;
-  EXPECT_FALSE(detect_flow_stop(s.t, s.below, s.above, c).stopped);
-  c.tolerance = 1.0;
   const FlowStop f = detect_flow_stop(s.t, s.below, s.above, c);
   EXPECT_TRUE(f.stopped);
   EXPECT_TRUE(f.clogged);
-  EXPECT_NEAR(f.t_stop, 0.2, 1e-9);
+  EXPECT_FALSE(f.resumed);
+  EXPECT_NEAR(f.t_stop, 0.21, 1e-9);
+  EXPECT_EQ(f.count_at_stop, 51);
+  c.tolerance = 1.0;
+  const FlowStop g = detect_flow_stop(s.t, s.below, s.above, c);
+  EXPECT_TRUE(g.stopped);
+  EXPECT_NEAR(g.t_stop, 0.2, 1e-9);
+  EXPECT_EQ(g.count_at_stop, 50);
 }
 
 TEST(OutflowCounts, BelowFloorAndAboveOutletWithTheProtocolsInset) {

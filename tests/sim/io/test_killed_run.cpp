@@ -8,8 +8,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <thread>
@@ -170,7 +172,15 @@ TEST(KilledRun, SeriesOnDiskStaysCompleteAndResumingGivesTheUninterruptedRun) {
   // POLYGRAN_KILL_SEED=N draws the stops of a printed seed again (their
   // moments in wall-clock time then land about where they landed).
   const char* given = std::getenv("POLYGRAN_KILL_SEED");
-  const unsigned seed = given ? static_cast<unsigned>(std::stoul(given)) : std::random_device()();
+  unsigned seed = 0;
+  if (given) {
+    const char* end = given + std::strlen(given);
+    const auto [stop, error] = std::from_chars(given, end, seed);
+    ASSERT_TRUE(error == std::errc() && stop == end && stop != given)
+        << "POLYGRAN_KILL_SEED=" << given << ": expected a seed as printed, an integer 0 .. 4294967295";
+  } else {
+    seed = std::random_device()();
+  }
   std::mt19937 rng(seed);
   std::printf("[          ] reference run %.2f s; stops drawn from seed %u (POLYGRAN_KILL_SEED=%u replays them)\n",
               straight.seconds, seed, seed);

@@ -7,31 +7,22 @@
 #include <vtkStringArray.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
-#include <cstdlib>
 
 #include "core/world.h"
 #include "io/vtk_series.h"
 #include "io_test_util.h"
 #include "pile_scene.h"
+#include "../../support/scratch_dir.h"
 
 namespace polygran {
 namespace {
 
-// Removes the scratch folders of this process once every test has passed.
-class RemoveScratchOnSuccess : public ::testing::Environment {
- public:
-  void TearDown() override {
-    if (::testing::UnitTest::GetInstance()->Passed()) {
-      std::error_code ec;
-      std::filesystem::remove_all(test::scratch_root(), ec);
-    }
-  }
-};
 [[maybe_unused]] ::testing::Environment* const remove_scratch =
-    ::testing::AddGlobalTestEnvironment(new RemoveScratchOnSuccess);
+    ::testing::AddGlobalTestEnvironment(new testing::RemoveScratchRootOnSuccess(test::scratch_root()));
 
 using test::cell_array;
 using test::field_value;
@@ -412,7 +403,8 @@ TEST_P(PvdAttribute, DamagedIsRefusedNamingTheFileTheEntryAndWhatWasExpected) {
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(series.pvd_path().string()), std::string::npos) << m;
-    EXPECT_NE(m.find("DataSet entry"), std::string::npos) << m;
+    // The last of the six entries (two frames of three parts) was damaged.
+    EXPECT_NE(m.find("DataSet entry 5 (file 'frames/walls_000001.vtp')"), std::string::npos) << m;
     EXPECT_NE(m.find(a.quoted), std::string::npos) << m;
     EXPECT_NE(m.find(a.expected), std::string::npos) << m;
   }
@@ -424,8 +416,35 @@ INSTANTIATE_TEST_SUITE_P(
         DamagedAttribute{"negative_part", "part=\"2\"", "part=\"-2\"", "part=\"-2\"", "a non-negative integer"},
         DamagedAttribute{"time_letters", "timestep=\"", "timestep=\"abc", "timestep=\"abc", "a finite number"},
         DamagedAttribute{"time_trailing", "\" group", "s\" group", "s\", expected", "a finite number"},
-        DamagedAttribute{"time_nan", "timestep=\"", "timestep=\"nan", "timestep=\"nan", "a finite number"}),
+        DamagedAttribute{"time_nan", "timestep=\"", "timestep=\"nan", "timestep=\"nan", "a finite number"},
+        DamagedAttribute{"time_two_signs", "timestep=\"", "timestep=\"+-", "timestep=\"+-", "a finite number"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// What strtod and atoi took, and a hand-edited file may hold, is read as the
+// number it is: white space around it and a leading '+'.
+TEST(VtkSeries, ReadPvdTakesSpacesAroundANumberAndAPlusSign) {
+  const fs::path dir = scratch_dir();
+  World world = test::make_pile({3, 2, 0.0, 1});
+  VtkSeries series = VtkSeries::create(dir);
+  world.step();
+  series.write_frame(world);
+  std::string text;
+  {
+    std::ifstream in(series.pvd_path());
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = text.rfind("part=\"2\"");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, std::strlen("part=\"2\""), "part=\" +2 \"");
+  const auto time = text.rfind("timestep=\"");
+  ASSERT_NE(time, std::string::npos) << text;
+  text.insert(time + std::strlen("timestep=\""), " +");
+  std::ofstream(series.pvd_path(), std::ios::trunc) << text;
+  const std::vector<PvdEntry> entries = read_pvd(series.pvd_path());
+  ASSERT_EQ(entries.size(), 3u);  // one frame of three parts
+  EXPECT_EQ(entries[2].part, 2);
+  EXPECT_EQ(entries[2].timestep, series.frame_times()[0]);
+}
 
 TEST(VtkSeries, EveryCompressionSettingReadsBackExactly) {
   World world = test::make_pile({5, 4, 0.0, 1});

@@ -2,13 +2,13 @@
 // the key, what was found and what was expected; the reference in docs/ is
 // the registry; the resolved configuration reads back to itself.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "../../support/scratch_dir.h"
 #include "run/config.h"
 #include "run/runner.h"
 
@@ -187,9 +187,8 @@ TEST(Config, EveryShippedConfigurationParses) {
 }
 
 TEST(Run, RejectedConfigurationWritesNothing) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("polygran_rejected_run_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const testing::ScratchDir scratch("rejected_run");
+  const auto& dir = scratch.path();
   // Two polygons placed one inside the other: a configuration error, caught
   // before any file is written.
   const Config c = parse_config(
@@ -225,16 +224,14 @@ TEST(Run, AStartThatCannotWriteItsFilesLeavesTheFolderAsItWas) {
     return names;
   };
   for (const char* blocker : {"frames", "config.toml"}) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("polygran_blocked_run_" + std::string(blocker) + "_" + std::to_string(getpid()));
-    fs::remove_all(dir);
+    const testing::ScratchDir scratch("blocked_run_" + std::string(blocker));
+    const fs::path& dir = scratch.path();
     fs::create_directories(dir);
     if (std::string(blocker) == "frames") std::ofstream(dir / blocker) << "not a folder";
     else fs::create_directory(dir / blocker);
     const std::vector<std::string> before = listing(dir);
     EXPECT_THROW(Run::start(c, dir), std::exception) << blocker;
     EXPECT_EQ(listing(dir), before) << blocker;
-    fs::remove_all(dir);
   }
 }
 

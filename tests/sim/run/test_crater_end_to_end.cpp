@@ -157,6 +157,12 @@ TEST(CraterEndToEnd, NarrowCohesiveOutletClogsAndFlowsAgainWithoutCohesion) {
   EXPECT_TRUE(std::isnan(o.angle_C));
   EXPECT_TRUE(std::isnan(o.contact_length));
   EXPECT_TRUE(std::isnan(o.contacts_per_particle));
+  // The control: the same outlet, dry, does not clog; a clog there would be
+  // the geometry's, not the cohesion's.
+  const CraterOutcome dry = run_crater("clog_dry_control", {"law.k_coh=0", "crater.box_width=20",
+                                                            "crater.outlet_width=6", "protocol.unclog=true"});
+  EXPECT_FALSE(dry.clog);
+  EXPECT_GT(dry.discharged, 20.0);
 }
 
 }  // namespace

@@ -42,6 +42,37 @@ Config tiny_crater(const std::vector<std::string>& extra = {}) {
   return parse_config("", "tiny", sets);
 }
 
+// A strongly cohesive filling over a 15-diameter outlet clogs at once (the
+// paper: k_coh > 2e5 N/m clogs outlets of 15-20 diameters). In this one a
+// grain glued to an edge of the outlet rocks across the floor line with
+// growing swings (the crossing-midpoint force point, docs/ARCHITECTURE.md):
+// the count below the floor goes up and down while nothing leaves. Each rise
+// counted as outflow, and the clog went undetected to the time limit (2 s).
+TEST(Draining, AGrainRockingAcrossTheFloorLineDoesNotHideAClog) {
+  const Config c = parse_config("", "rocking", {"crater.box_width=40", "crater.fill_height=10",
+                                                "crater.outlet_width=15", "crater.collect_depth=14",
+                                                "particles.polydispersity=0.25", "law.k_coh=2e5",
+                                                "protocol.max_settle_time=0.4", "protocol.static_hold=0.03",
+                                                "run.seed=1", "run.max_time=0.6"});
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  ASSERT_TRUE(scene.has_value());
+  DrainingProtocol protocol(*scene, c.draining());
+  while (!protocol.done()) {
+    w.step();
+    protocol.after_step(w);
+  }
+  const std::vector<double>& below = protocol.series_below();
+  ASSERT_GT(protocol.opening_time(), 0.0);
+  // The precondition of the case: the count fell back at least once.
+  bool fell = false;
+  for (std::size_t k = 1; k < below.size(); ++k) fell |= below[k] < below[k - 1];
+  ASSERT_TRUE(fell) << "no grain crossed back over the floor line: the case no longer tests the rocking";
+  EXPECT_EQ(protocol.outcome(), DrainOutcome::clogged) << to_string(protocol.outcome());
+  EXPECT_LT(protocol.clog_detected_time(), protocol.opening_time() + c.draining().clog_time + 0.05);
+  EXPECT_LE(*std::max_element(below.begin(), below.end()), 1.0) << "nothing left but the rocking grain";
+}
+
 TEST(Draining, StopperOpensAtRestAndParticlesFlowOut) {
   const Config c = tiny_crater();
   World w(c.world_settings());
@@ -258,13 +289,12 @@ const nlohmann::json& value_of(const analysis::MetricList& m, const std::string&
   throw std::out_of_range("no metric " + name);
 }
 
-// The metrics of a run of `c` to its end, in a scratch folder removed after.
-// The run's metrics; with `last_frame`, also `analyze --frame`'s of its last frame.
-analysis::MetricList metrics_of_finished_run(const Config& c, const std::string& name,
+// The metrics of a run of `c` to its end, in the folder `dir` (the caller's
+// ScratchDir, so that it is kept when the caller's assertions fail); with
+// `last_frame`, also `analyze --frame`'s of its last frame.
+analysis::MetricList metrics_of_finished_run(const Config& c, const ScratchDir& dir,
                                              analysis::MetricList* last_frame = nullptr) {
-  const ScratchDir scratch(name);
-  const auto& dir = scratch.path();
-  polygran::Run run = polygran::Run::start(c, dir);
+  polygran::Run run = polygran::Run::start(c, dir.path());
   EXPECT_EQ(run.advance(), polygran::Run::Stop::finished);
   analysis::MetricList m = analyze_run(run);
   if (last_frame) *last_frame = analyze_frame(run, run.series().frame_count() - 1);
@@ -275,8 +305,9 @@ analysis::MetricList metrics_of_finished_run(const Config& c, const std::string&
 // stopper: it has no opening time (null, not a number that reads as a time),
 // no outflow and no heaps.
 TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
+  const ScratchDir dir("never_opened");
   const analysis::MetricList m =
-      metrics_of_finished_run(tiny_crater({"run.max_time=0.01", "output.figures=false"}), "never_opened");
+      metrics_of_finished_run(tiny_crater({"run.max_time=0.01", "output.figures=false"}), dir);
   EXPECT_TRUE(value_of(m, "stopper_opened_at").is_null()) << value_of(m, "stopper_opened_at");
   EXPECT_EQ(value_of(m, "time_limit_reached"), true);
   EXPECT_EQ(value_of(m, "settled_before_opening"), false);
@@ -294,10 +325,11 @@ TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
 // outlines: no heaps (Eq. 0.2 would give the full box some 60-70 deg), and
 // the clog is reported.
 TEST(FrameAnalysis, ACraterThatClogsBeforeAnyGrainLeftHasNoHeaps) {
+  const ScratchDir dir("clogged_at_once");
   analysis::MetricList frame;
   const analysis::MetricList m = metrics_of_finished_run(
       tiny_crater({"law.k_coh=2e5", "crater.outlet_width=3", "protocol.clog_time=0.03", "output.figures=false"}),
-      "clogged_at_once", &frame);
+      dir, &frame);
   ASSERT_FALSE(value_of(m, "stopper_opened_at").is_null());
   ASSERT_EQ(value_of(m, "discharged"), 0.0);
   EXPECT_EQ(value_of(m, "clog_detected"), true);
@@ -360,10 +392,11 @@ INSTANTIATE_TEST_SUITE_P(Experiments, TimeLimit, ::testing::Values("pile", "crat
 
 // A pile's contact statistics carry the crater's key names.
 TEST(FrameAnalysis, APilesContactStatisticsUseTheCratersKeyNames) {
+  const ScratchDir dir("pile_keys");
   const analysis::MetricList m = metrics_of_finished_run(
       parse_config("", "tiny pile",
                    {"run.scene=pile", "pile.width=8", "pile.rows=2", "run.max_time=0.03", "output.figures=false"}),
-      "pile_keys");
+      dir);
   EXPECT_GT(value_of(m, "contact_count").get<double>(), 0.0);
   EXPECT_GT(value_of(m, "contact_length_mean").get<double>(), 0.0);
   EXPECT_GT(value_of(m, "overlap_area_mean").get<double>(), 0.0);

@@ -133,6 +133,40 @@ TEST_P(Filling, TheOutletOfTheGeometryIsTheStoppersSpan) {
   EXPECT_NEAR(0.5 * (g.x_outlet_left + g.x_outlet_right), centre, tol);
 }
 
+// The set-up is mirror-symmetric about the outlet's centre line, so that
+// regions A and B differ by chance alone (the crater ensemble's A - B test
+// can only bound a bias statistically): every wall has a mirror image among
+// the walls, corner for corner, and the box's sides lie equally far from the
+// outlet's centre.
+TEST_P(Filling, TheWallsAreMirrorImagesAboutTheOutletsCentre) {
+  const FillingCase& c = GetParam();
+  World world;
+  const CraterScene scene = build(world, c, 4);
+  const analysis::CraterGeometry& g = scene.geometry;
+  const double centre = 0.5 * (g.x_outlet_left + g.x_outlet_right), tol = 1e-12 * scene.diameter;
+  EXPECT_NEAR(g.x_left + g.x_right, 2.0 * centre, tol);
+  auto mirrored = [&](const Wall& w) {
+    std::vector<Vec2> m;
+    for (const Vec2& x : w.corners) m.emplace_back(2.0 * centre - x.x(), x.y());
+    return m;
+  };
+  auto same_corners = [&](std::vector<Vec2> a, std::vector<Vec2> b) {
+    if (a.size() != b.size()) return false;
+    auto order = [](const Vec2& p, const Vec2& q) { return p.x() != q.x() ? p.x() < q.x() : p.y() < q.y(); };
+    std::sort(a.begin(), a.end(), order);
+    std::sort(b.begin(), b.end(), order);
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if ((a[k] - b[k]).norm() > tol) return false;
+    return true;
+  };
+  for (const Wall& w : world.walls()) {
+    const std::vector<Vec2> image = mirrored(w);
+    const bool found = std::any_of(world.walls().begin(), world.walls().end(),
+                                   [&](const Wall& v) { return same_corners(image, v.corners); });
+    EXPECT_TRUE(found) << "wall '" << w.name << "' has no mirror image about x = " << centre << " m";
+  }
+}
+
 // Polydisperse radii are uniform in [(1 - p) r, (1 + p) r] (the paper's
 // [0.75 r, 1.25 r] for p = 0.25): over a filling of hundreds the extremes come
 // within 5% of the range's ends and the mean within 3% of r.
