@@ -27,6 +27,7 @@ struct CraterOutcome {
   bool clog = false, resumed = false, clogged = false;
   double discharged = 0;
   double contact_length = 0, contacts_per_particle = 0, outflow_rate = 0;
+  double raggedness = 0;  // raggedness_rms_AB (d)
 };
 
 double value(const analysis::MetricList& m, const std::string& name) {
@@ -62,6 +63,7 @@ CraterOutcome run_crater(const std::string& name, const std::vector<std::string>
   o.contact_length = value(m, "contact_length_mean");
   o.contacts_per_particle = value(m, "contacts_per_particle_ABC");
   o.outflow_rate = value(m, "outflow_rate");
+  o.raggedness = value(m, "raggedness_rms_AB");
   fs::remove_all(dir);
   return o;
 }
@@ -108,19 +110,29 @@ Sample sample(const std::vector<double>& x) {
 constexpr int kSeeds = 6;
 
 TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
-  const std::vector<CraterOutcome> dry = ensemble("dry", {"law.k_coh=0"}, kSeeds);
+  // (The raggedness about the least-squares line: about the equal-area slope
+  // it carries the ramp of docs/metrics.md, which does not follow cohesion.)
+  const std::vector<CraterOutcome> dry =
+      ensemble("dry", {"law.k_coh=0", "analysis.slope_reference=least_squares"}, kSeeds);
   // 3e4 N/m in a 24-diameter box: cohesion strong against the weight of the
   // slope (the paper's strong regime is reached at larger k_coh in its
   // 160-diameter box, since cohesive slopes "fail in depth").
-  const std::vector<CraterOutcome> wet = ensemble("wet", {"law.k_coh=3e4"}, kSeeds);
-  std::vector<double> dry_sides, wet_sides, dry_a_minus_b, dry_c;
+  const std::vector<CraterOutcome> wet =
+      ensemble("wet", {"law.k_coh=3e4", "analysis.slope_reference=least_squares"}, kSeeds);
+  std::vector<double> dry_sides, wet_sides, dry_a_minus_b, dry_c, wet_c;
+  std::vector<double> dry_ragged, wet_ragged;
   for (const CraterOutcome& o : dry) {
     EXPECT_FALSE(o.clog);
     dry_sides.insert(dry_sides.end(), {o.angle_A, o.angle_B});
     dry_a_minus_b.push_back(o.angle_A - o.angle_B);
     dry_c.push_back(o.angle_C);
+    dry_ragged.push_back(o.raggedness);
   }
-  for (const CraterOutcome& o : wet) wet_sides.insert(wet_sides.end(), {o.angle_A, o.angle_B});
+  for (const CraterOutcome& o : wet) {
+    wet_sides.insert(wet_sides.end(), {o.angle_A, o.angle_B});
+    wet_c.push_back(o.angle_C);
+    wet_ragged.push_back(o.raggedness);
+  }
   const Sample sides = sample(dry_sides), asymmetry = sample(dry_a_minus_b), below = sample(dry_c),
                cohesive = sample(wet_sides);
   // Dry frictional polygons: the paper and experiments give 20-23 degrees for
@@ -138,6 +150,16 @@ TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
   EXPECT_GT(difference, 2.0 * error) << "dry " << sides.mean << " +- " << sides.standard_error
                                      << " deg, cohesive " << cohesive.mean << " +- "
                                      << cohesive.standard_error << " deg";
+  EXPECT_LT(sample(wet_c).mean, cohesive.mean) << "region C below the cohesive sides too";
+  // Cohesion makes the slopes ragged (Fig. 10): above the dry ones by more
+  // than two standard errors of the difference. (It keeps more neighbours in
+  // contact too, Fig. 11, but region C of this small box holds few grains:
+  // contact_persistence_particles_C rose from 0.16 +- 0.045 to 0.26 +- 0.027,
+  // 1.8 standard errors, too few seeds to assert.)
+  const Sample ragged_dry = sample(dry_ragged), ragged_wet = sample(wet_ragged);
+  EXPECT_GT(ragged_wet.mean - ragged_dry.mean, 2.0 * std::hypot(ragged_dry.standard_error, ragged_wet.standard_error))
+      << "raggedness_rms_AB: dry " << ragged_dry.mean << " +- " << ragged_dry.standard_error << " d, cohesive "
+      << ragged_wet.mean << " +- " << ragged_wet.standard_error << " d";
 }
 
 TEST(CraterEndToEnd, NarrowCohesiveOutletClogsAndFlowsAgainWithoutCohesion) {
