@@ -147,11 +147,15 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
                       "run it with --set protocol.unclog=true";
           else {
             const vis::ClogPanels panels = vis::clogging_panels(series, p.opening_time(), p.clog_detected_time(),
-                                                                run.config().real("protocol.clog_time"));
+                                                                run.config().real("protocol.clog_time"), p.done());
             if (panels.clogged < 0)
               why_not = "no frame was written between the stopper's removal at t = " +
                         seconds_text(p.opening_time()) + " and the clog at t = " +
                         seconds_text(p.clog_detected_time()) + " (a shorter output.frame_interval writes one)";
+            else if (panels.released < 0 && !p.done())
+              why_not = "the run was interrupted in its unclogging test, before a frame half a "
+                        "protocol.clog_time after k_coh was set to 0 at t = " +
+                        seconds_text(p.clog_detected_time()) + "; resume it";
             else if (panels.released < 0)
               why_not = "no frame was written after k_coh was set to 0 at t = " +
                         seconds_text(p.clog_detected_time()) + " (the run stopped before its next frame)";

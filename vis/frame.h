@@ -52,16 +52,16 @@ FrameData load_frame(const SeriesEntry& entry, const std::string& series = {});
 // frame of the opening step shows the outlet open and that of the detecting
 // step k_coh = 0); `released`, the first frame at least half a `clog_time`
 // (s, the protocol's) after the detection, when the arch has had time to give
-// way, or the last frame if the run ended sooner but after the detection.
-// Either is -1 when no frame qualifies (frames too far apart, or a run
-// interrupted before a frame after the clog). Throws std::invalid_argument
-// for an empty series.
+// way, or, if the run ended sooner (`run_ended`), its last frame when that
+// comes after the detection. Either is -1 when no frame qualifies (frames too
+// far apart, or a run interrupted before half a clog_time had passed). Throws
+// std::invalid_argument for an empty series.
 struct ClogPanels {
   int clogged = -1;
   int released = -1;
 };
 ClogPanels clogging_panels(const std::vector<SeriesEntry>& series, double opening_time,
-                           double clog_detected_time, double clog_time);
+                           double clog_detected_time, double clog_time, bool run_ended);
 
 // Mean particle diameter, 2 x mean circumradius (cell array radius); from the
 // cells' bounding boxes if that array is absent; NaN without particles.

@@ -17,16 +17,19 @@
 // leaves out the start-up after the stopper is removed and the tail while the
 // crater's slopes form. fit_rate takes an explicit window instead.
 //
-// Flow stop and clog: the flow has stopped at t_k when n_below stays within
-// [n_below(t_k) - tolerance, n_below(t_k) + tolerance] for at least hold_time
-// from t_k on (the samples t_k .. t_j, t_j - t_k >= hold_time). t_k is
-// searched from the first sample at which n_below has left the band about
-// n_below(t_0) (so that the delay before the first grain crosses y_floor
-// after the stopper is removed is no stop); if it never does, from t_0 (an
-// outlet that never flows). The first such t_k is the stop time; it is a clog if throughout that window
-// n_above >= min_above (material remains above the outlet: paper Fig. 8
-// left), else the crater has drained. `resumed` reports that n_below later
-// leaves the band again (an arch that broke).
+// Flow stop and clog: flow is a new largest count below the floor, as the
+// protocol counts it (a grain rocking across y_floor in the outlet moves
+// n_below up and down and is no flow). With N(t) the largest n_below up to t,
+// the flow has stopped at t_k when N stays at most `tolerance` above N(t_k)
+// for at least hold_time from t_k on (the samples t_k .. t_j, t_j - t_k >=
+// hold_time). t_k is searched from the first sample at which N has risen
+// more than `tolerance` above n_below(t_0) (so that the delay before the
+// first grain crosses y_floor after the stopper is removed is no stop); if it
+// never does, from t_0 (an outlet that never flows). The first such t_k is
+// the stop time; it is a clog if throughout that window n_above >= min_above
+// (material remains above the outlet: paper Fig. 8 left), else the crater
+// has drained. `resumed` reports that N later rises beyond the band (an arch
+// that broke).
 #pragma once
 
 #include "analysis/inputs.h"
@@ -66,7 +69,7 @@ RateFit steady_outflow_rate(Span<double> t, Span<double> n, double lo_fraction =
 
 struct ClogCriteria {
   double hold_time = 0.1;   // s without flow
-  double tolerance = 0.0;   // particles: changes up to this do not count as flow
+  double tolerance = 0.0;   // particles: a rise of the largest count up to this is no flow
   double min_above = 1.0;   // particles above the outlet for a clog
 };
 

@@ -1,5 +1,7 @@
 #include "scenes/draining.h"
 
+#include <algorithm>
+
 #include "analysis/outflow.h"
 
 #include <nlohmann/json.hpp>
@@ -100,7 +102,7 @@ void DrainingProtocol::after_step(World& world) {
       const bool no_flow = t - last_outflow_time_ >= criteria_.clog_time;
       if (above > 0 && (no_flow || rest_for >= criteria_.static_hold)) {
         clog_time_ = t;
-        below_at_clog_ = below;
+        below_at_clog_ = last_below_;  // the most that had left (a rocking grain may be back up)
         if (!criteria_.unclog) {
           finish(DrainOutcome::clogged);
         } else {
@@ -133,12 +135,9 @@ std::string DrainingProtocol::state_json() const {
   j["outcome"] = static_cast<int>(outcome_);
   j["next_check"] = next_check_;
   j["rest_since"] = rest_since_;
-  j["last_outflow_time"] = last_outflow_time_;
-  j["last_below"] = last_below_;
   j["opening_time"] = opening_time_;
   j["settled_by_criterion"] = settled_by_criterion_;
   j["clog_time"] = clog_time_;
-  j["below_at_clog"] = below_at_clog_;
   j["flow_resumed"] = flow_resumed_;
   j["ended_at_time_limit"] = ended_at_time_limit_;
   j["opening_pairs"] = opening_pairs_;
@@ -154,18 +153,30 @@ void DrainingProtocol::restore_state(const std::string& text) {
   outcome_ = static_cast<DrainOutcome>(j.at("outcome").get<int>());
   next_check_ = j.at("next_check").get<double>();
   rest_since_ = j.at("rest_since").get<double>();
-  last_outflow_time_ = j.at("last_outflow_time").get<double>();
-  last_below_ = j.at("last_below").get<int>();
   opening_time_ = j.at("opening_time").get<double>();
   settled_by_criterion_ = j.at("settled_by_criterion").get<bool>();
   clog_time_ = j.at("clog_time").get<double>();
-  below_at_clog_ = j.at("below_at_clog").get<int>();
   flow_resumed_ = j.at("flow_resumed").get<bool>();
   ended_at_time_limit_ = j.at("ended_at_time_limit").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();
   t_ = j.at("t").get<std::vector<double>>();
   below_ = j.at("below").get<std::vector<double>>();
   above_ = j.at("above").get<std::vector<double>>();
+  // The outflow bookkeeping follows from the looks' series (outflow is a new
+  // largest count; the opening restarts the clock): derived, not stored, so
+  // that a checkpoint of a run made when every change of the count was
+  // outflow resumes by the rule of today.
+  last_below_ = 0;
+  last_outflow_time_ = 0.0;
+  below_at_clog_ = 0;
+  for (std::size_t k = 0; k < t_.size(); ++k) {
+    if (below_[k] > last_below_) {
+      last_below_ = static_cast<int>(below_[k]);
+      last_outflow_time_ = t_[k];
+    }
+    if (clog_time_ >= 0.0 && t_[k] <= clog_time_) below_at_clog_ = last_below_;
+  }
+  if (opening_time_ >= 0.0) last_outflow_time_ = std::max(last_outflow_time_, opening_time_);
 }
 
 }  // namespace polygran

@@ -74,13 +74,15 @@ TEST(RunFolder, LoadsAFrameWithItsFieldData) {
 
 // The clogging figure's panels: the last frame after the opening and before
 // the clog was detected, and the first at least half a clog_time after it
-// (the run's end if sooner, but after the detection); -1 where none is.
+// (the last frame of a run that ended sooner, if after the detection); -1
+// where none is.
 struct ClogPanelCase {
   const char* name;
   int frames;            // at t = 0, 0.01, ... s
   double opening;        // s
   double detected;       // s
   double clog_time;      // s
+  bool ended;            // the run ended (else it was interrupted)
   int clogged, released; // expected indices
 };
 
@@ -93,7 +95,7 @@ TEST_P(ClogPanelChoice, LastFrameBeforeTheClogAndFirstHalfAClogTimeAfter) {
     series[static_cast<std::size_t>(k)].time = 0.01 * k;
     series[static_cast<std::size_t>(k)].frame = k;
   }
-  const ClogPanels p = clogging_panels(series, c.opening, c.detected, c.clog_time);
+  const ClogPanels p = clogging_panels(series, c.opening, c.detected, c.clog_time, c.ended);
   EXPECT_EQ(p.clogged, c.clogged);
   EXPECT_EQ(p.released, c.released);
 }
@@ -101,21 +103,24 @@ TEST_P(ClogPanelChoice, LastFrameBeforeTheClogAndFirstHalfAClogTimeAfter) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, ClogPanelChoice,
     ::testing::Values(
-        ClogPanelCase{"BetweenFrames", 51, 0.1, 0.2347, 0.05, 23, 26},
+        ClogPanelCase{"BetweenFrames", 51, 0.1, 0.2347, 0.05, true, 23, 26},
         // The frame of the detecting step is written after k_coh = 0: not a clogged one.
-        ClogPanelCase{"OnAFrame", 51, 0.1, 0.24, 0.05, 23, 27},
-        ClogPanelCase{"RunEndedBeforeTheRelease", 26, 0.1, 0.2347, 0.05, 23, 25},
-        ClogPanelCase{"DetectedAtTheLastFrame", 25, 0.1, 0.24, 0.05, 23, 24},
+        ClogPanelCase{"OnAFrame", 51, 0.1, 0.24, 0.05, true, 23, 27},
+        ClogPanelCase{"RunEndedBeforeTheRelease", 26, 0.1, 0.2347, 0.05, true, 23, 25},
+        ClogPanelCase{"DetectedAtTheLastFrame", 25, 0.1, 0.24, 0.05, true, 23, 24},
         // The frame of the opening step shows the outlet open: a clogged one.
-        ClogPanelCase{"OpenedAtTheLastFrameBeforeTheClog", 51, 0.23, 0.2347, 0.05, 23, 26},
+        ClogPanelCase{"OpenedAtTheLastFrameBeforeTheClog", 51, 0.23, 0.2347, 0.05, true, 23, 26},
         // The frames before the opening show the stopper, not a clog.
-        ClogPanelCase{"NoFrameBetweenTheOpeningAndTheClog", 51, 0.231, 0.2347, 0.05, -1, 26},
-        // Interrupted before a frame after the clog: no released outlet to show.
-        ClogPanelCase{"NoFrameAfterTheClog", 24, 0.1, 0.2347, 0.05, 23, -1}),
+        ClogPanelCase{"NoFrameBetweenTheOpeningAndTheClog", 51, 0.231, 0.2347, 0.05, true, -1, 26},
+        // Ended before a frame after the clog: no released outlet to show.
+        ClogPanelCase{"NoFrameAfterTheClog", 24, 0.1, 0.2347, 0.05, true, 23, -1},
+        // Interrupted in its unclogging test before half a clog_time: its last
+        // frame is not the released outlet (the resumed run goes on).
+        ClogPanelCase{"InterruptedBeforeTheRelease", 26, 0.1, 0.2347, 0.05, false, 23, -1}),
     [](const ::testing::TestParamInfo<ClogPanelCase>& i) { return std::string(i.param.name); });
 
 TEST(ClogPanelChoice, AnEmptySeriesIsAnError) {
-  EXPECT_THROW(clogging_panels({}, 0.0, 0.1, 0.05), std::invalid_argument);
+  EXPECT_THROW(clogging_panels({}, 0.0, 0.1, 0.05, true), std::invalid_argument);
 }
 
 // Options the run cannot have are errors naming the option and the range, not

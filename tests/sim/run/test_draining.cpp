@@ -47,7 +47,8 @@ Config tiny_crater(const std::vector<std::string>& extra = {}) {
 // grain glued to an edge of the outlet rocks across the floor line with
 // growing swings (the crossing-midpoint force point, docs/ARCHITECTURE.md):
 // the count below the floor goes up and down while nothing leaves. Each rise
-// counted as outflow, and the clog went undetected to the time limit (2 s).
+// counted as outflow, and the clog went undetected to the time limit (0.6 s
+// here; 2 s in a longer run).
 TEST(Draining, AGrainRockingAcrossTheFloorLineDoesNotHideAClog) {
   const Config c = parse_config("", "rocking", {"crater.box_width=40", "crater.fill_height=10",
                                                 "crater.outlet_width=15", "crater.collect_depth=14",
@@ -117,10 +118,9 @@ TEST(Draining, StateRoundTripsExactly) {
 // resumed once protocol.unclog_particles more grains (3 by default) are below
 // the floor than at the clog, and the outlet as still clogged once twice
 // protocol.clog_time (0.1 s) has passed without. The protocol is put into the
-// unclogging phase through its state, at a look at t = 0 of a filling at rest
-// with no grain below the floor: the count at the clog and the clog's time
-// are set relative to that (below_at_clog = -k: k grains have left since; a
-// clog at -s: s seconds ago).
+// unclogging phase through its state, at a look at t = 0 of a filling at rest:
+// its series has one look at the clog, s seconds ago, with nothing below the
+// floor, and k grains are moved below the floor for this look.
 struct UnclogCase {
   const char* name;
   int left_since;        // grains below the floor now, less those at the clog
@@ -141,13 +141,16 @@ TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogT
   nlohmann::json j = nlohmann::json::parse(p.state_json());
   j["phase"] = static_cast<int>(DrainPhase::unclogging);
   j["next_check"] = 0.0;
-  j["last_outflow_time"] = -u.since_clog;
-  j["opening_time"] = -1.0;
+  j["opening_time"] = -u.since_clog - 0.1;
   j["clog_time"] = -u.since_clog;
-  j["below_at_clog"] = -u.left_since;
+  j["t"] = std::vector<double>{-u.since_clog};
+  j["below"] = std::vector<double>{0};
+  j["above"] = std::vector<double>{20};
   p.restore_state(j.dump());
+  for (int k = 0; k < u.left_since; ++k)
+    w.particles().position[k].y() = scene->geometry.y_floor - 2.0 * scene->diameter;
   p.after_step(w);
-  ASSERT_EQ(p.below(), 0);  // the look counted the filling: nothing below the floor
+  ASSERT_EQ(p.below(), u.left_since);
   EXPECT_EQ(p.flow_resumed(), u.resumed);
   EXPECT_EQ(p.done(), u.done);
   if (u.done) {
@@ -176,12 +179,9 @@ TEST(Draining, EveryFieldOfTheStateIsRestored) {
   j["outcome"] = static_cast<int>(DrainOutcome::unclogged);
   j["next_check"] = 0.321;
   j["rest_since"] = 0.3;
-  j["last_outflow_time"] = 0.29;
-  j["last_below"] = 17;
   j["opening_time"] = 0.12;
   j["settled_by_criterion"] = true;
   j["clog_time"] = 0.25;
-  j["below_at_clog"] = 11;
   j["flow_resumed"] = true;
   j["ended_at_time_limit"] = true;
   j["opening_pairs"] = std::vector<std::pair<int, int>>{{0, 1}, {2, 5}};
@@ -195,6 +195,37 @@ TEST(Draining, EveryFieldOfTheStateIsRestored) {
   EXPECT_TRUE(b.flow_resumed());
   EXPECT_TRUE(b.ended_at_time_limit());
   EXPECT_EQ(b.clog_detected_time(), 0.25);
+}
+
+// The outflow bookkeeping is derived from the looks' series, not read: a
+// checkpoint written when every change of the count was outflow (its
+// last_outflow_time at the rocking grain's last dip, 0.05 s before this
+// look) resumes by today's rule, outflow a new largest count (the last at
+// -0.35 s), and detects the clog of an outlet that has let nothing new
+// through for 0.35 s (protocol.clog_time 0.1 s). With the stored time it
+// would wait on.
+TEST(Draining, AnOldCheckpointResumesByTodaysOutflowRule) {
+  const Config c = tiny_crater();
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  DrainingProtocol p(*scene, c.draining());
+  nlohmann::json j = nlohmann::json::parse(p.state_json());
+  j["phase"] = static_cast<int>(DrainPhase::draining);
+  j["next_check"] = 0.0;
+  j["opening_time"] = -0.5;
+  j["t"] = std::vector<double>{-0.45, -0.35, -0.25, -0.15, -0.05};
+  j["below"] = std::vector<double>{0, 1, 0, 1, 0};
+  j["above"] = std::vector<double>{20, 20, 20, 20, 20};
+  j["last_outflow_time"] = -0.05;  // the old rule's, ignored
+  j["last_below"] = 0;
+  j["below_at_clog"] = 0;
+  p.restore_state(j.dump());
+  w.set_wall_active(scene->stopper, false);
+  p.after_step(w);
+  ASSERT_EQ(p.below(), 0);
+  ASSERT_GT(p.above_outlet(), 0);
+  EXPECT_EQ(p.clog_detected_time(), 0.0);
+  EXPECT_EQ(p.outcome(), DrainOutcome::clogged);
 }
 
 }  // namespace
