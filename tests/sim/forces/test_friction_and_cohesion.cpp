@@ -24,18 +24,24 @@ struct IncineRun {
 
 // `between_walls`: the floor is wall 1 of three, the others far away, so that
 // its contact's history must be found under its own wall index.
-IncineRun slide(double incline_deg, double duration, bool between_walls = false) {
+// `width` x `height`: the body (a square of side kSide by default); `law`:
+// the contact law (the paper's by default).
+IncineRun slide(double incline_deg, double duration, bool between_walls = false, const ContactLaw& law = {},
+                double width = kSide, double height = kSide) {
   const double th = incline_deg * M_PI / 180.0;
   WorldSettings s;
   s.gravity = kG * Vec2(std::sin(th), -std::cos(th));
+  s.law = law;
+  const double k_coh = law.k_coh;
   World w(s);
   if (between_walls) w.add_wall("far left", box(-0.3, 0.1, -0.25, 0.2));
   w.add_wall("floor", box(-0.2, -1e-3, 0.2, 0.0));
   if (between_walls) w.add_wall("far right", box(0.25, 0.1, 0.3, 0.2));
-  // Start at the static overlap depth: Y s delta / l_c = m g cos(theta), l_c = s.
-  const double m = kDensity * kSide * kSide;
-  const double depth = m * kG * std::cos(th) / s.law.youngs_modulus;
-  w.add_particle(box(-kSide / 2, -depth, kSide / 2, kSide - depth), kDensity, Vec2::Zero());
+  // Start at the static overlap depth: Y w delta / l_c = m g cos(theta) + k_coh w,
+  // l_c = 2 (h / 2) = h (a wall enters as the body's mirror image).
+  const double m = kDensity * width * height;
+  const double depth = (m * kG * std::cos(th) + k_coh * width) * height / (s.law.youngs_modulus * width);
+  w.add_particle(box(-width / 2, -depth, width / 2, height - depth), kDensity, Vec2::Zero());
   IncineRun run;
   const int steps = static_cast<int>(duration / s.dt);
   for (int k = 0; k < steps; ++k) {
@@ -107,6 +113,47 @@ TEST_P(InclineBetweenWalls, RestsAsOnTheFloorAlone) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Angles, InclineBetweenWalls, ::testing::Values(10.0, 25.0, 29.5));
+
+// Cohesion pulls along the normal only, and the repulsion that balances it
+// carries the Coulomb limit (configuration.md, law.mu): a cohesive plate of
+// width w slides with m a = m g sin(theta) - mu (m g cos(theta) + k_coh w),
+// and with mu = 0 as if it had no cohesion at all, a = g sin(theta), however
+// strong the cohesion. (Cohesion with a tangential part, or a limit of mu
+// times the net normal force, fails these.) The friction's torque must be
+// balanced by the normal force acting ahead of the centre, by mu h / 2: at
+// the midpoint of the crossing points (the paper's force point) only a
+// contact line shortened at the rear gives that, and with it the cohesion
+// shrinks (the plate's acceleration came out 2% and 9% above the law's); at
+// the overlap's centroid the pressure's tilt does.
+// So: the centroid force point, and a flat plate, 4 x 1/4 side, whose shift
+// mu h / 2 is far below w / 6 (the whole face stays in contact).
+struct CohesiveSlide {
+  double incline_deg, mu, k_coh;  // deg, 1, N/m
+};
+void PrintTo(const CohesiveSlide& c, std::ostream* os) {
+  *os << c.incline_deg << " deg, mu " << c.mu << ", k_coh " << c.k_coh << " N/m";
+}
+class CohesiveIncline : public ::testing::TestWithParam<CohesiveSlide> {};
+
+TEST_P(CohesiveIncline, SlidesWithTheCoulombLimitOfTheRepulsionThatCarriesTheCohesion) {
+  const CohesiveSlide& c = GetParam();
+  const double th = c.incline_deg * M_PI / 180.0;
+  const double width = 4.0 * kSide, height = 0.25 * kSide, m = kDensity * width * height;
+  ContactLaw law;
+  law.mu = c.mu;
+  law.k_coh = c.k_coh;
+  law.force_point = ForcePoint::overlap_centroid;
+  const IncineRun run = slide(c.incline_deg, 0.04, false, law, width, height);
+  const double expected = kG * std::sin(th) - c.mu * (kG * std::cos(th) + c.k_coh * width / m);
+  ASSERT_GT(expected, 0.0) << "a case that slides";
+  // The tolerance of the dry incline above: 1%.
+  const double a = slope(run.t, run.vx, run.t.size() / 4);
+  EXPECT_NEAR(a, expected, 0.01 * expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, CohesiveIncline,
+                         ::testing::Values(CohesiveSlide{40.0, 0.6, 1.25}, CohesiveSlide{40.0, 0.6, 2.5},
+                                           CohesiveSlide{20.0, 0.0, 5e3}, CohesiveSlide{40.0, 0.0, 5e3}));
 
 // Cohesion: a square hanging under a ceiling, face to face. The net upward
 // pull of the contact is k_coh s - Y s delta / l_c: largest, k_coh s, as the
