@@ -135,37 +135,33 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
           throw UsageError(run_dir.string() + ": cannot render the crater figure: " + why_not);
       }
       if (wants(r, "clogging")) {
-        std::string why_not = "the run is a " + scene + ", which has no outlet";
-        if (run.crater()) {  // a crater or a hopper
+        // Why the figure cannot be drawn ("" if it can), its frames chosen.
+        auto clogging_refusal = [&]() -> std::string {
+          if (!run.crater()) return "the run is a " + scene + ", which has no outlet";
           const auto& p = dynamic_cast<const CraterExperiment&>(run.experiment()).protocol();
-          const bool clogged = p.clog_detected_time() >= 0.0 && p.phase() != DrainPhase::draining;
-          if (!clogged)
-            why_not = "the run did not clog";
-          else if (!run.config().boolean("protocol.unclog"))
-            why_not = "the run clogged at t = " + seconds_text(p.clog_detected_time()) +
-                      " with protocol.unclog = false, so k_coh was never set to 0 (the second panel); "
-                      "run it with --set protocol.unclog=true";
-          else {
-            const vis::ClogPanels panels = vis::clogging_panels(series, p.opening_time(), p.clog_detected_time(),
-                                                                run.config().real("protocol.clog_time"), p.done());
-            if (panels.clogged < 0)
-              why_not = "no frame was written between the stopper's removal at t = " +
-                        seconds_text(p.opening_time()) + " and the clog at t = " +
-                        seconds_text(p.clog_detected_time()) + " (a shorter output.frame_interval writes one)";
-            else if (panels.released < 0 && !p.done())
-              why_not = "the run was interrupted in its unclogging test, before a frame half a "
-                        "protocol.clog_time after k_coh was set to 0 at t = " +
-                        seconds_text(p.clog_detected_time()) + "; resume it";
-            else if (panels.released < 0)
-              why_not = "no frame was written after k_coh was set to 0 at t = " +
-                        seconds_text(p.clog_detected_time()) + " (the run stopped before its next frame)";
-            else
-              why_not.clear();
-            clogged_frame = panels.clogged;
-            released_frame = panels.released;
-          }
-          draw_clogging = why_not.empty();
-        }
+          if (p.clog_detected_time() < 0.0 || p.phase() == DrainPhase::draining) return "the run did not clog";
+          const std::string clog_at = seconds_text(p.clog_detected_time());
+          if (!run.config().boolean("protocol.unclog"))
+            return "the run clogged at t = " + clog_at +
+                   " with protocol.unclog = false, so k_coh was never set to 0 (the second panel); "
+                   "run it with --set protocol.unclog=true";
+          const vis::ClogPanels panels = vis::clogging_panels(series, p.opening_time(), p.clog_detected_time(),
+                                                              run.config().real("protocol.clog_time"), p.done());
+          clogged_frame = panels.clogged;
+          released_frame = panels.released;
+          if (panels.clogged < 0)
+            return "no frame was written between the stopper's removal at t = " + seconds_text(p.opening_time()) +
+                   " and the clog at t = " + clog_at + " (a shorter output.frame_interval writes one)";
+          if (panels.released < 0 && !p.done())
+            return "the run was interrupted in its unclogging test, before a frame half a protocol.clog_time "
+                   "after k_coh was set to 0 at t = " + clog_at + "; resume it";
+          if (panels.released < 0)
+            return "no frame was written after k_coh was set to 0 at t = " + clog_at +
+                   " (the run stopped before its next frame)";
+          return "";
+        };
+        const std::string why_not = clogging_refusal();
+        draw_clogging = why_not.empty();
         if (named(r, "clogging") && !draw_clogging)
           throw UsageError(run_dir.string() + ": cannot render the clogging figure: " + why_not);
       }
