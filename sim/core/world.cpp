@@ -134,6 +134,22 @@ int World::thread_count() const {
 
 namespace {
 
+// Runs `region` as the parallel region of a step, on nt threads. One thread
+// outside any parallel region runs it directly: libgomp ends every barrier of
+// a team with a futex system call, even in a team of one (7 a step, 10-15% of
+// a 126-grain crater's time), and outside a region the barriers and singles
+// inside `region` (and in the broad phase it calls) bind to no team and cost
+// nothing. Inside another region a team of its own keeps them bound to it.
+template <class Region>
+void run_region(int nt, Region&& region) {
+  if (nt == 1 && !omp_in_parallel()) {
+    region();
+    return;
+  }
+#pragma omp parallel num_threads(nt)
+  region();
+}
+
 std::string describe_particle(const Particles& p, int k) {
   std::ostringstream os;
   os << "particle " << k << " at (" << p.position[k].x() << ", " << p.position[k].y()
@@ -428,8 +444,7 @@ void World::evaluate_forces(double elapsed) {
   balance_shares(nt);
 
   bool failed = false;
-#pragma omp parallel num_threads(nt)
-  {
+  run_region(nt, [&] {
     if (rebuild) neighbours_.build(particles_.position, particles_.radius);
     for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
       const int begin = pair_share_[t], end = pair_share_[t + 1];
@@ -467,7 +482,7 @@ void World::evaluate_forces(double elapsed) {
         accumulate(first, last);
       }
     }
-  }
+  });
   for (const ThreadScratch& s : scratch_)
     if (!s.error.empty()) throw SimulationError(s.error);
   forces_valid_ = true;
@@ -496,22 +511,24 @@ void World::step() {
   const int n = particles_.size();
   const int nt = thread_count();
   const double dt = settings_.dt;
-#pragma omp parallel num_threads(nt)
-  for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
-    int begin, end;
-    thread_share(n, t, nt, begin, end);
-    kick(particles_, begin, end, 0.5 * dt);
-    drift(particles_, begin, end, dt);
-    place_corners(particles_, begin, end);
-  }
+  run_region(nt, [&] {
+    for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+      int begin, end;
+      thread_share(n, t, nt, begin, end);
+      kick(particles_, begin, end, 0.5 * dt);
+      drift(particles_, begin, end, dt);
+      place_corners(particles_, begin, end);
+    }
+  });
   evaluate_forces(dt);  // leaves every scratch error empty, or throws
-#pragma omp parallel num_threads(nt)
-  for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
-    int begin, end;
-    thread_share(n, t, nt, begin, end);
-    kick(particles_, begin, end, 0.5 * dt);
-    check_motion(begin, end, scratch_[t].error);
-  }
+  run_region(nt, [&] {
+    for (int t = omp_get_thread_num(); t < nt; t += omp_get_num_threads()) {
+      int begin, end;
+      thread_share(n, t, nt, begin, end);
+      kick(particles_, begin, end, 0.5 * dt);
+      check_motion(begin, end, scratch_[t].error);
+    }
+  });
   time_ += dt;
   ++step_;
   for (const ThreadScratch& s : scratch_)

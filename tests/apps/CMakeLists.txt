@@ -4,4 +4,4 @@ target_compile_definitions(test_cli PRIVATE POLYGRAN_EXE="$<TARGET_FILE:polygran
                                             POLYGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(test_cli PRIVATE ${POLYGRAN_WARNINGS})
 add_dependencies(test_cli polygran)
-gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_cli)

@@ -16,6 +16,4 @@ target_compile_options(test_vis PRIVATE ${POLYGRAN_WARNINGS})
 target_compile_definitions(test_vis PRIVATE
   POLYGRAN_BASELINE_DIR="${PROJECT_SOURCE_DIR}/data/baselines"
   POLYGRAN_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/image-output")
-gtest_discover_tests(test_vis
-  PROPERTIES ENVIRONMENT "DISPLAY="
-  DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_vis)

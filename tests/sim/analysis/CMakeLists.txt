@@ -10,4 +10,4 @@ add_executable(test_analysis
 )
 target_link_libraries(test_analysis PRIVATE polygran_sim GTest::gtest_main)
 target_compile_options(test_analysis PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_analysis)
+polygran_discover_tests(test_analysis)

@@ -3,4 +3,4 @@ add_executable(test_contacts
 )
 target_link_libraries(test_contacts PRIVATE polygran_sim GTest::gtest_main)
 target_compile_options(test_contacts PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_contacts DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_contacts)

@@ -3,4 +3,4 @@ add_executable(test_core
 )
 target_link_libraries(test_core PRIVATE polygran_sim GTest::gtest_main)
 target_compile_options(test_core PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_core)

@@ -7,4 +7,4 @@ add_executable(test_forces
 )
 target_link_libraries(test_forces PRIVATE polygran_sim GTest::gtest_main)
 target_compile_options(test_forces PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_forces DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_forces)

@@ -14,4 +14,4 @@ add_executable(test_geometry
 target_link_libraries(test_geometry PRIVATE polygran_sim GTest::gtest_main CGAL::CGAL)
 target_compile_options(test_geometry PRIVATE ${POLYGRAN_WARNINGS})
 # The prefix lets `ctest -R geometry` select this program's tests.
-gtest_discover_tests(test_geometry TEST_PREFIX "geometry." DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_geometry TEST_PREFIX "geometry.")

@@ -3,4 +3,4 @@ add_executable(test_integration
 )
 target_link_libraries(test_integration PRIVATE polygran_sim GTest::gtest_main)
 target_compile_options(test_integration PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_integration DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_integration)

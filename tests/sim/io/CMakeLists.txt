@@ -16,4 +16,4 @@ target_compile_options(test_io PRIVATE ${POLYGRAN_WARNINGS})
 target_compile_definitions(test_io PRIVATE
   POLYGRAN_IO_PILE_RUNNER="$<TARGET_FILE:io_pile_runner>")
 add_dependencies(test_io io_pile_runner)
-gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+polygran_discover_tests(test_io PROPERTIES TIMEOUT 600)

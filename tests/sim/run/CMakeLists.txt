@@ -6,4 +6,4 @@ add_executable(test_run
 target_link_libraries(test_run PRIVATE polygran_sim GTest::gtest_main)
 target_compile_definitions(test_run PRIVATE POLYGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(test_run PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_run DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_run)

@@ -3,4 +3,4 @@ add_executable(test_scenes
 )
 target_link_libraries(test_scenes PRIVATE polygran_sim GTest::gtest_main)
 target_compile_options(test_scenes PRIVATE ${POLYGRAN_WARNINGS})
-gtest_discover_tests(test_scenes DISCOVERY_TIMEOUT 60)
+polygran_discover_tests(test_scenes)
