@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "../../support/test_scenes.h"
 #include "core/world.h"
+#include "forces/contact_force.h"
+#include "geometry/overlap.h"
 
 namespace polygran {
 namespace {
@@ -213,6 +216,97 @@ INSTANTIATE_TEST_SUITE_P(Loads, Cohesion,
                          ::testing::Values(PullOff{0.9, false}, PullOff{1.1, false},
                                            PullOff{0.9, true}, PullOff{1.1, true},
                                            PullOff{0.5, false}, PullOff{2.0, true}));
+
+// A cohesive contact without load rests where its repulsion balances its
+// cohesion, Y A / l_c = k_coh l. A corner of a regular N-gon pressed h deep
+// into a flat outline (its edges at pi / N to it) has the triangle
+// l = 2 h cot(pi / N), A = l h / 2, so it rests at h = 2 k_coh l_c / Y with the
+// contact line l = 4 cot(pi / N) k_coh l_c / Y: in proportion to k_coh, the
+// paper's lengthening of the contacts with cohesion. l_c = 4 r_i r_j /
+// (r_i + r_j) from the force point, on the flat outline: r = r_corner - h for
+// the corner's polygon; the apothem for a polygon's face, the corner's own
+// distance for a wall (its mirror image). No gravity; a N-gon held corner
+// down, released 10 nm into a floor or a polygon's face (both orders of the
+// pair), rests glued after 0.3 s (the weakest case, the 15-gon at 1e3 N/m,
+// loses a factor 100 of its kinetic energy every 0.05 s).
+struct GluedCorner {
+  int corners;
+  double k_coh;          // N/m
+  const char* partner;   // "floor", "face (i = corner)", "face (j = corner)"
+};
+
+void PrintTo(const GluedCorner& c, std::ostream* os) {
+  *os << c.corners << "-gon, k_coh " << c.k_coh << " N/m, on a " << c.partner;
+}
+
+class ContactAtRest : public ::testing::TestWithParam<GluedCorner> {};
+
+TEST_P(ContactAtRest, ItsLineGrowsInProportionToKcoh) {
+  const GluedCorner c = GetParam();
+  const std::string partner = c.partner;
+  const double r = 0.5e-3, apothem = r * std::cos(M_PI / c.corners);
+  WorldSettings s;
+  s.threads = 1;
+  s.gravity = Vec2::Zero();
+  s.law.k_coh = c.k_coh;
+  World w(s);
+  // The corner polygon reaches 10 nm into the flat outline at y = apothem
+  // (cohesion acts once the outlines overlap).
+  const std::vector<Vec2> corner_down =
+      testing::ngon_at(c.corners, r, Vec2(0.0, apothem + r - 1e-8), -0.5 * M_PI);
+  // An odd N-gon with a corner at the bottom has a face on top.
+  const std::vector<Vec2> face_up = testing::ngon_at(c.corners, r, Vec2::Zero(), -0.5 * M_PI);
+  int glued = 0;
+  if (partner == "floor") {
+    w.add_wall("floor", testing::box(-0.01, apothem - 1e-3, 0.01, apothem));
+    glued = w.add_particle(corner_down, kDensity, Vec2::Zero());
+  } else if (partner == "face (i = corner)") {
+    glued = w.add_particle(corner_down, kDensity, Vec2::Zero());
+    w.add_particle(face_up, kDensity, Vec2::Zero());
+  } else {
+    w.add_particle(face_up, kDensity, Vec2::Zero());
+    glued = w.add_particle(corner_down, kDensity, Vec2::Zero());
+  }
+  for (int k = 0; k < 150000; ++k) w.step();
+  ASSERT_EQ(w.contacts().items.size() + w.wall_contacts().items.size(), 1u);
+  ASSERT_LT(w.kinetic_energy(), 1e-20) << "J: at rest";
+
+  // The contact as the geometry sees it now.
+  const PolygonView corner_view = w.particles().view(glued);
+  const Overlap g = partner == "floor" ? overlap(corner_view, w.walls()[0].view())
+                                       : overlap(corner_view, w.particles().view(1 - glued));
+  ASSERT_EQ(g.crossing_count, 2);
+  const double h = -(g.contact_point - corner_view.centre).norm() + r;  // the corner's depth
+  ASSERT_GT(h, 0.0);
+  // Still corner down: the contact line is the triangle's, l = 2 h cot(pi/N).
+  EXPECT_NEAR(g.contact_length, 2.0 * h / std::tan(M_PI / c.corners), 1e-6 * g.contact_length);
+
+  // The law's resting depth, from h = 2 k_coh l_c(h) / Y (l_c changes by h / r).
+  const double r_flat = partner == "floor" ? 0.0 : apothem;
+  double h_law = 0.0;
+  for (int it = 0; it < 50; ++it) {
+    const double r_corner = r - h_law;
+    const double l_c = characteristic_length(r_corner, partner == "floor" ? r_corner : r_flat);
+    h_law = 2.0 * c.k_coh * l_c / s.law.youngs_modulus;
+  }
+  const double l_law = 2.0 * h_law / std::tan(M_PI / c.corners);
+  // Met to rounding (1e-14; 1e-7 in the weakest case, its oscillation still
+  // decaying), so 1e-6 is asserted.
+  EXPECT_NEAR(g.contact_length, l_law, 1e-6 * l_law)
+      << "contact line " << g.contact_length << " m, law " << l_law << " m (depth " << h << " m)";
+  // And the area: Y A / l_c = k_coh l.
+  EXPECT_NEAR(g.overlap_area, 0.5 * l_law * h_law, 2e-6 * 0.5 * l_law * h_law);
+}
+
+// 15-gons at 1e3-3e4 N/m, 63-gons (cot(pi/63) = 20) at 1e3-5e3, every line
+// shorter than a face (209 and 50 um).
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ContactAtRest,
+    ::testing::Values(GluedCorner{15, 1e3, "floor"}, GluedCorner{15, 1e4, "floor"}, GluedCorner{15, 3e4, "floor"},
+                      GluedCorner{63, 1e3, "floor"}, GluedCorner{63, 5e3, "floor"},
+                      GluedCorner{15, 1e4, "face (i = corner)"}, GluedCorner{15, 1e4, "face (j = corner)"},
+                      GluedCorner{15, 3e4, "face (i = corner)"}, GluedCorner{15, 3e4, "face (j = corner)"},
+                      GluedCorner{63, 5e3, "face (i = corner)"}, GluedCorner{63, 5e3, "face (j = corner)"}));
 
 }  // namespace
 }  // namespace polygran
