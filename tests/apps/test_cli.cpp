@@ -34,6 +34,10 @@ struct Result {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// Whether polygran was built with the vis layer (render, figures), as
+// POLYGRAN_BUILD_VIS decided for both.
+constexpr bool kWithVis = POLYGRAN_WITH_VIS != 0;
+
 Result polygran(const std::string& args) {
   const std::string cmd = std::string(POLYGRAN_EXE) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
@@ -363,7 +367,7 @@ TEST(Cli, ProgressLineShowsASmallMaxTimeWithTheDecimalsOfT) {
 // program stops before the next figure, exits 130 and says how to finish;
 // resume then analyses and draws the finished run.
 TEST(Cli, CtrlCWhileAFinishedRunIsDrawnExits130AndResumeFinishesIt) {
-  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  if (!kWithVis) GTEST_SKIP() << "built without the vis layer";
   const fs::path cfg = write_config("tiny_ctrl_c", kTiny);
   const fs::path out = scratch("ctrl_c"), log = scratch("ctrl_c.log");
   const pid_t pid = spawn_run(cfg, out, log, {"--set", "output.figures=true"});
@@ -442,7 +446,7 @@ TEST(Cli, ResumeAfterSigtermEqualsTheUninterruptedRun) {
   // been removed by then, else refused by name, naming why, and left out of
   // "all". Which of the two, the checkpoint's opening time and the last
   // frame's time say (analyze writes the first, series.pvd lists the second).
-  if (polygran("render --help").exit_code == 0) {  // built with the vis layer
+  if (kWithVis) {
     ASSERT_EQ(polygran("analyze " + quote(broken.string())).exit_code, 0);
     std::smatch opened_at, last_time;
     const std::string metrics = read(broken / "metrics.json"), pvd = read(broken / "series.pvd");
@@ -673,7 +677,7 @@ TEST(Cli, SweepWritesOneFolderPerValueAndOneTable) {
     EXPECT_NE(unanalysed.output.find("output.analysis = false"), std::string::npos) << unanalysed.output;
     EXPECT_FALSE(fs::exists(unanalysed_out)) << args << ": a refused sweep wrote its folder";
   }
-  if (polygran("render --help").exit_code == 0) {  // built with the vis layer
+  if (kWithVis) {
     const Result render = polygran("render " + quote(out.string()) + " --what crater");
     EXPECT_EQ(render.exit_code, 2) << "a sweep folder's plots take no --what\n" << render.output;
   }
@@ -821,7 +825,7 @@ figures = false
   ASSERT_NE(clogged.output.find("still clogged"), std::string::npos) << clogged.output;
   const Result again = polygran("resume " + quote(hopper_out.string()));
   EXPECT_EQ(again.exit_code, 0) << "it ended before its time limit\n" << again.output;
-  if (polygran("render --help").exit_code == 0) {
+  if (kWithVis) {
     const Result figure = polygran("render " + quote(hopper_out.string()) + " --what clogging");
     EXPECT_EQ(figure.exit_code, 0) << figure.output;
     EXPECT_TRUE(fs::exists(hopper_out / "figures" / "clogging.png"));
@@ -835,7 +839,7 @@ figures = false
   const auto [kept_out, kept] = run_named("clogging_hopper_kept", no_unclog);
   ASSERT_EQ(kept.exit_code, 0) << kept.output;
   ASSERT_NE(kept.output.find("clogged"), std::string::npos) << kept.output;
-  if (polygran("render --help").exit_code == 0) {
+  if (kWithVis) {
     const Result by_name = polygran("render " + quote(kept_out.string()) + " --what clogging");
     EXPECT_EQ(by_name.exit_code, 2) << by_name.output;
     EXPECT_NE(by_name.output.find("protocol.unclog = false"), std::string::npos) << by_name.output;
@@ -851,7 +855,7 @@ figures = false
   sparse.erase(sparse.find("frame_interval = 0.002\n"), std::string("frame_interval = 0.002\n").size());
   const auto [sparse_out, sparse_run] = run_named("clogging_hopper_sparse", sparse);
   ASSERT_EQ(sparse_run.exit_code, 0) << sparse_run.output;
-  if (polygran("render --help").exit_code == 0) {
+  if (kWithVis) {
     const Result by_name = polygran("render " + quote(sparse_out.string()) + " --what clogging");
     EXPECT_EQ(by_name.exit_code, 2) << by_name.output;
     EXPECT_NE(by_name.output.find("no frame was written between the stopper's removal"), std::string::npos)
@@ -870,7 +874,7 @@ figures = false
   EXPECT_EQ(changed.exit_code, 2) << changed.output;
   EXPECT_NE(changed.output.find("bodies differ"), std::string::npos) << changed.output;
   // A sweep of free bodies has no crater plots: render of its folder says so.
-  if (polygran("render --help").exit_code == 0) {
+  if (kWithVis) {
     const Result render = polygran("render " + quote(sweep.string()));
     EXPECT_EQ(render.exit_code, 2) << render.output;
     EXPECT_NE(render.output.find("has no crater columns"), std::string::npos) << render.output;
@@ -892,7 +896,7 @@ fs::path tiny_pile_run(const std::string& name) {
 // A figure a run cannot have, asked for by name, is a usage error (2), and
 // a damaged frame file an error naming it (1); neither leaves a figures folder.
 TEST(Cli, RenderRefusesWhatARunCannotHaveAndDamagedFrames) {
-  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  if (!kWithVis) GTEST_SKIP() << "built without the vis layer";
   const fs::path out = tiny_pile_run("pile_render");
   ASSERT_TRUE(fs::exists(out / "checkpoint.pgc"));
   for (const char* kind : {"crater", "clogging", "outflow", "\"\"", "layers,crater"}) {
@@ -946,7 +950,7 @@ fs::path short_tiny_run(const std::string& name) {
 // asked for: its frames 960 px wide by default, --width wide when given,
 // never for one --frame.
 TEST(Cli, RenderDrawsTheAnimationOnlyWhenAskedFor) {
-  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  if (!kWithVis) GTEST_SKIP() << "built without the vis layer";
   const fs::path out = tiny_pile_run("pile_animation");
   ASSERT_TRUE(fs::exists(out / "checkpoint.pgc"));
   const Result all = polygran("render " + quote(out.string()));
@@ -969,7 +973,7 @@ TEST(Cli, RenderDrawsTheAnimationOnlyWhenAskedFor) {
 
 // --width sizes the plots too (4:3), and the kinds may be listed with spaces.
 TEST(Cli, RenderWidthSizesThePlotsAsWellAsTheScenes) {
-  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  if (!kWithVis) GTEST_SKIP() << "built without the vis layer";
   const fs::path out = short_tiny_run("render_width");
   const Result r = polygran("render " + quote(out.string()) + " --what 'outflow, layers' --width 640");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -981,7 +985,7 @@ TEST(Cli, RenderWidthSizesThePlotsAsWellAsTheScenes) {
 // measured from that frame's files; a frame of the filling before it has no
 // heaps, and asking for its crater figure says so.
 TEST(Cli, TheCraterFigureOfAnEarlierFrameIsDrawnFromThatFrame) {
-  if (polygran("render --help").exit_code != 0) GTEST_SKIP() << "built without the vis layer";
+  if (!kWithVis) GTEST_SKIP() << "built without the vis layer";
   const fs::path out = short_tiny_run("crater_frames");
   const Result before = polygran("render " + quote(out.string()) + " --what crater --frame 0");
   EXPECT_EQ(before.exit_code, 2) << before.output;

@@ -40,7 +40,10 @@ World small_pile(int rows, int threads, double k_coh = 0.0, std::uint64_t seed =
 }
 
 TEST(Pile, AtRestUnderGravityStaysAtRest) {
-  World w = small_pile(3, 0);
+  // One thread: 300,000 steps of 30 grains, which two threads only slow down
+  // (every step meets at their barriers; the result is the same bits,
+  // Determinism below).
+  World w = small_pile(3, 1);
   // Settle: 0.4 s of falling and damping out (after 0.2 s a pile may still
   // relax by a few 1e-3 diameters; its creep then decays by ~10x per 0.2 s).
   for (int k = 0; k < 200000; ++k) w.step();
