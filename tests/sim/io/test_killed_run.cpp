@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <optional>
 #include <random>
 #include <thread>
 
@@ -80,16 +79,20 @@ Outcome run_helper(const fs::path& run, int threads, const Stop& stop) {
   int status = 0;
   bool reaped = false;
   if (stop.sig != 0) {
-    auto armed = stop.frames_listed < 0 ? std::optional<Clock::time_point>(start)
-                                        : std::optional<Clock::time_point>();
+    // The delay counts from the start, or from when enough frames are listed.
+    bool armed = stop.frames_listed < 0;
+    Clock::time_point armed_at = start;
     for (;;) {
       if (waitpid(pid, &status, WNOHANG) == pid) {
         reaped = true;
         break;
       }
       const auto now = Clock::now();
-      if (!armed && frames_listed_now(run) >= stop.frames_listed) armed = now;
-      if (armed && now >= *armed + std::chrono::duration<double>(stop.delay)) break;
+      if (!armed && frames_listed_now(run) >= stop.frames_listed) {
+        armed = true;
+        armed_at = now;
+      }
+      if (armed && now >= armed_at + std::chrono::duration<double>(stop.delay)) break;
       std::this_thread::sleep_for(std::chrono::microseconds(armed ? 100 : 1000));
     }
     if (!reaped) kill(pid, stop.sig);
