@@ -101,8 +101,8 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
   // `analyze --frame` measures it; before the stopper was removed, or before
   // any grain left the box, there are no heaps to draw. The clogging figure
   // shows the last frame written between the stopper's removal and the
-  // clog's detection and, after k_coh was set to 0, the first frame half a
-  // protocol.clog_time later (the arch giving way; the last frame if the run
+  // clog's detection and, after k_coh reached 0 (protocol.unclog_ramp after
+  // the clog), the first frame half a protocol.clog_time later (the arch giving way; the last frame if the run
   // ended sooner): it needs the unclogging test (protocol.unclog), without
   // which cohesion was never switched off, and both frames. Asked for by
   // name, a figure that cannot be drawn is an error; under "all" it is left
@@ -145,18 +145,20 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
             return "the run clogged at t = " + clog_at +
                    " with protocol.unclog = false, so k_coh was never set to 0 (the second panel); "
                    "run it with --set protocol.unclog=true";
-          const vis::ClogPanels panels = vis::clogging_panels(series, p.opening_time(), p.clog_detected_time(),
-                                                              run.config().real("protocol.clog_time"), p.done());
+          const vis::ClogPanels panels =
+              vis::clogging_panels(series, p.opening_time(), p.clog_detected_time(), p.cohesion_off_time(),
+                                   run.config().real("protocol.clog_time"), p.done());
           clogged_frame = panels.clogged;
           released_frame = panels.released;
           if (panels.clogged < 0)
             return "no frame was written between the stopper's removal at t = " + seconds_text(p.opening_time()) +
                    " and the clog at t = " + clog_at + " (a shorter output.frame_interval writes one)";
+          const std::string off_at = seconds_text(p.cohesion_off_time());
           if (panels.released < 0 && !p.done())
             return "the run was interrupted in its unclogging test, before a frame half a protocol.clog_time "
-                   "after k_coh was set to 0 at t = " + clog_at + "; resume it";
+                   "after k_coh reached 0 at t = " + off_at + "; resume it";
           if (panels.released < 0)
-            return "no frame was written after k_coh was set to 0 at t = " + clog_at +
+            return "no frame was written after the clog at t = " + clog_at +
                    " (the run stopped before its next frame)";
           return "";
         };

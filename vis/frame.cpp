@@ -103,13 +103,14 @@ FrameData load_frame(const fs::path& run_dir, int index) {
 }
 
 ClogPanels clogging_panels(const std::vector<SeriesEntry>& series, double opening_time,
-                           double clog_detected_time, double clog_time, bool run_ended) {
+                           double clog_detected_time, double cohesion_off_time, double clog_time,
+                           bool run_ended) {
   if (series.empty()) throw std::invalid_argument("clogging_panels: the series lists no frame");
   const int count = static_cast<int>(series.size());
   ClogPanels p;
   for (int k = 0; k < count; ++k)
     if (series[k].time >= opening_time && series[k].time < clog_detected_time) p.clogged = k;
-  const double released_at = clog_detected_time + 0.5 * clog_time;
+  const double released_at = cohesion_off_time + 0.5 * clog_time;
   if (run_ended && series[count - 1].time >= clog_detected_time) p.released = count - 1;
   for (int k = count - 1; k >= 0 && series[k].time >= released_at; --k) p.released = k;
   return p;

@@ -50,18 +50,20 @@ FrameData load_frame(const SeriesEntry& entry, const std::string& series = {});
 // at `opening_time` and before the clog was detected at `clog_detected_time`
 // (s; the frame of a step is written after the protocol acted on it, so the
 // frame of the opening step shows the outlet open and that of the detecting
-// step k_coh = 0); `released`, the first frame at least half a `clog_time`
-// (s, the protocol's) after the detection, when the arch has had time to give
-// way, or, if the run ended sooner (`run_ended`), its last frame when that
-// comes after the detection. Either is -1 when no frame qualifies (frames too
-// far apart, or a run interrupted before half a clog_time had passed). Throws
+// step the unclogging test begun); `released`, the first frame at least half
+// a `clog_time` (s, the protocol's) after k_coh reached 0 at
+// `cohesion_off_time` (the end of the unclogging test's ramp), when the arch
+// has had time to give way, or, if the run ended sooner (`run_ended`), its
+// last frame when that comes after the detection. Either is -1 when no frame
+// qualifies (frames too far apart, or a run interrupted before then). Throws
 // std::invalid_argument for an empty series.
 struct ClogPanels {
   int clogged = -1;
   int released = -1;
 };
 ClogPanels clogging_panels(const std::vector<SeriesEntry>& series, double opening_time,
-                           double clog_detected_time, double clog_time, bool run_ended);
+                           double clog_detected_time, double cohesion_off_time, double clog_time,
+                           bool run_ended);
 
 // Mean particle diameter, 2 x mean circumradius (cell array radius); from the
 // cells' bounding boxes if that array is absent; NaN without particles.

@@ -135,11 +135,16 @@ std::vector<KeySpec> make_registry() {
            "Time without outflow (no new largest count of particles below the floor: a grain rocking across the floor line is no flow), with material over the outlet, "
            "after which the outlet counts as clogged (at rest for protocol.static_hold with material over "
            "the outlet is a clog too). With protocol.unclog the flow must resume within twice this time "
-           "after k_coh = 0, else the outcome is still_clogged.", true),
+           "after k_coh reached 0, else the outcome is still_clogged.", true),
       boolean("protocol.unclog", false,
-              "On a clog, set k_coh = 0 and go on, reporting whether the flow resumes (paper Fig. 8)."),
+              "On a clog, take k_coh to 0 (over protocol.unclog_ramp) and go on, reporting whether the flow "
+              "resumes (paper Fig. 8)."),
+      real("protocol.unclog_ramp", 0.02, 0.0, kInf, "s",
+           "Time over which the unclogging test takes k_coh linearly to 0, a step at each look of the protocol. "
+           "Cohesion holds its contacts Y A / l_c = k_coh l deep; switched off at once (0) they spring apart with "
+           "that elastic energy, and at k_coh = 2e5 N/m throw grains out of the clog at up to 1 m/s."),
       integer("protocol.unclog_particles", 3, 1, 1e9,
-              "Particles that must leave after k_coh = 0 for the flow to count as resumed."),
+              "Particles that must leave after the clog, in the unclogging test, for the flow to count as resumed."),
 
       real("hopper.outlet_width", 8.0, 0.0, 1e5, "d", "Width of the hopper's outlet, in particle diameters.", true),
       real("hopper.wall_angle", 60.0, 0.0, 90.0, "deg", "Inclination of the hopper's walls from the horizontal.", true),
@@ -717,6 +722,7 @@ DrainingCriteria Config::draining() const {
   d.static_hold = real("protocol.static_hold");
   d.clog_time = real("protocol.clog_time");
   d.unclog = boolean("protocol.unclog");
+  d.unclog_ramp = real("protocol.unclog_ramp");
   d.unclog_particles = static_cast<int>(integer("protocol.unclog_particles"));
   d.max_time = real("run.max_time");
   d.end_when_discharged = text("run.scene") == "hopper";

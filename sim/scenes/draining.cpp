@@ -106,27 +106,42 @@ void DrainingProtocol::after_step(World& world) {
         if (!criteria_.unclog) {
           finish(DrainOutcome::clogged);
         } else {
-          world.settings().law.k_coh = 0.0;
-          world.set_forces_valid(false);  // the next step starts from forces without cohesion
+          k_coh_at_clog_ = world.settings().law.k_coh;
           phase_ = DrainPhase::unclogging;
           rest_since_ = -1.0;
+          ramp_cohesion(world, t);
         }
       } else if (above == 0 && rest_for >= criteria_.static_hold) {
         finish(DrainOutcome::drained);
       }
       break;
     }
-    case DrainPhase::unclogging:
+    case DrainPhase::unclogging: {
+      ramp_cohesion(world, t);
+      // The verdict waits for k_coh = 0: a clog at rest while cohesion is
+      // still weakening has not been given its chance.
+      const bool cohesion_off = t >= cohesion_off_time() - 0.5 * dt;
       if (flow_resumed_) {
         // Flow resumed; keep draining until static, then report "unclogged".
-        if (rest_for >= criteria_.static_hold) finish(DrainOutcome::unclogged);
-      } else if (rest_for >= criteria_.static_hold || t - clog_time_ >= 2.0 * criteria_.clog_time) {
+        if (cohesion_off && rest_for >= criteria_.static_hold) finish(DrainOutcome::unclogged);
+      } else if (cohesion_off && (rest_for >= criteria_.static_hold ||
+                                  t - cohesion_off_time() >= 2.0 * criteria_.clog_time)) {
         finish(DrainOutcome::still_clogged);
       }
       break;
+    }
     case DrainPhase::done:
       break;
   }
+}
+
+void DrainingProtocol::ramp_cohesion(World& world, double t) const {
+  // On the step nearest the ramp's end (or at once, without a ramp) exactly 0.
+  const bool ended = t >= cohesion_off_time() - 0.5 * world.settings().dt;
+  const double k_coh = ended ? 0.0 : k_coh_at_clog_ * (1.0 - (t - clog_time_) / criteria_.unclog_ramp);
+  if (k_coh == world.settings().law.k_coh) return;
+  world.settings().law.k_coh = k_coh;
+  world.set_forces_valid(false);  // the next step starts from the forces of the new k_coh
 }
 
 std::string DrainingProtocol::state_json() const {
@@ -138,6 +153,7 @@ std::string DrainingProtocol::state_json() const {
   j["opening_time"] = opening_time_;
   j["settled_by_criterion"] = settled_by_criterion_;
   j["clog_time"] = clog_time_;
+  j["k_coh_at_clog"] = k_coh_at_clog_;
   j["flow_resumed"] = flow_resumed_;
   j["ended_at_time_limit"] = ended_at_time_limit_;
   j["opening_pairs"] = opening_pairs_;
@@ -156,6 +172,9 @@ void DrainingProtocol::restore_state(const std::string& text) {
   opening_time_ = j.at("opening_time").get<double>();
   settled_by_criterion_ = j.at("settled_by_criterion").get<bool>();
   clog_time_ = j.at("clog_time").get<double>();
+  // A checkpoint of a run made before the ramp set k_coh to 0 at the clog:
+  // ramping from 0 keeps it there.
+  k_coh_at_clog_ = j.value("k_coh_at_clog", 0.0);
   flow_resumed_ = j.at("flow_resumed").get<bool>();
   ended_at_time_limit_ = j.at("ended_at_time_limit").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();

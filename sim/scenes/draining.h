@@ -1,7 +1,7 @@
 // The protocol of the draining-crater experiment (paper Sections 3 and 5):
 // settle with the stopper closed, remove the stopper, drain until the system
 // is static, clogged, or a time limit is reached; optionally the paper's
-// unclogging test (Fig. 8): from a clogged state, set k_coh = 0 and go on.
+// unclogging test (Fig. 8): from a clogged state, take k_coh to 0 and go on.
 //
 // The protocol looks at the World every `check_interval` of simulated time
 // (an O(N) pass), never inside the step.
@@ -25,8 +25,11 @@ struct DrainingCriteria {
   double max_settle_time = 1.0;     // s; the stopper is removed then in any case
   double static_hold = 0.05;        // s at rest after opening: the run is static
   double clog_time = 0.1;           // s without outflow, material over the outlet: clogged
-  bool unclog = false;              // on a clog, set k_coh = 0 and go on (Fig. 8)
-  int unclog_particles = 3;         // outflow after k_coh = 0 that counts as flow resumed
+  bool unclog = false;              // on a clog, take k_coh to 0 and go on (Fig. 8)
+  // s over which k_coh falls linearly to 0, a step at each look: switched off
+  // at once, contacts that cohesion held deep spring apart and throw grains.
+  double unclog_ramp = 0.02;
+  int unclog_particles = 3;         // outflow after the clog that counts as flow resumed
   double max_time = 5.0;            // s, limit of the whole run
   // The run ends once every particle has left through the outlet (a hopper,
   // whose measurements are the outflow and clogging), without waiting for the
@@ -61,7 +64,11 @@ class DrainingProtocol {
   double opening_time() const { return opening_time_; }
   bool settled_by_criterion() const { return settled_by_criterion_; }
   double clog_detected_time() const { return clog_time_; }
-  // After k_coh = 0: at least unclog_particles more particles have left.
+  // When the unclogging test has k_coh at 0: unclog_ramp after the clog (once
+  // one was detected).
+  double cohesion_off_time() const { return clog_time_ + criteria_.unclog_ramp; }
+  // Since the clog, in the unclogging test: at least unclog_particles more
+  // particles have left.
   bool flow_resumed() const { return flow_resumed_; }
   // Particle pairs (i < j) in contact when the stopper was removed.
   const std::vector<std::pair<int, int>>& opening_pairs() const { return opening_pairs_; }
@@ -80,6 +87,9 @@ class DrainingProtocol {
  private:
   void count(const World& world, int& below, int& above) const;
   void finish(DrainOutcome outcome);
+  // In the unclogging test: k_coh at time t on its ramp from k_coh_at_clog_
+  // to 0, set in the World if it changed.
+  void ramp_cohesion(World& world, double t) const;
 
   CraterScene scene_;
   DrainingCriteria criteria_;
@@ -93,6 +103,7 @@ class DrainingProtocol {
   bool settled_by_criterion_ = false;
   double clog_time_ = -1.0;
   int below_at_clog_ = 0;
+  double k_coh_at_clog_ = 0.0;    // N/m, the value the unclogging ramp starts from
   bool flow_resumed_ = false;
   bool ended_at_time_limit_ = false;
   std::vector<std::pair<int, int>> opening_pairs_;

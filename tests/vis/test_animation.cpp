@@ -73,14 +73,15 @@ TEST(RunFolder, LoadsAFrameWithItsFieldData) {
 }
 
 // The clogging figure's panels: the last frame after the opening and before
-// the clog was detected, and the first at least half a clog_time after it
-// (the last frame of a run that ended sooner, if after the detection); -1
-// where none is.
+// the clog was detected, and the first at least half a clog_time after k_coh
+// reached 0 (the last frame of a run that ended sooner, if after the
+// detection); -1 where none is.
 struct ClogPanelCase {
   const char* name;
   int frames;            // at t = 0, 0.01, ... s
   double opening;        // s
   double detected;       // s
+  double ramp;           // s from the detection to k_coh = 0
   double clog_time;      // s
   bool ended;            // the run ended (else it was interrupted)
   int clogged, released; // expected indices
@@ -95,7 +96,7 @@ TEST_P(ClogPanelChoice, LastFrameBeforeTheClogAndFirstHalfAClogTimeAfter) {
     series[static_cast<std::size_t>(k)].time = 0.01 * k;
     series[static_cast<std::size_t>(k)].frame = k;
   }
-  const ClogPanels p = clogging_panels(series, c.opening, c.detected, c.clog_time, c.ended);
+  const ClogPanels p = clogging_panels(series, c.opening, c.detected, c.detected + c.ramp, c.clog_time, c.ended);
   EXPECT_EQ(p.clogged, c.clogged);
   EXPECT_EQ(p.released, c.released);
 }
@@ -103,24 +104,27 @@ TEST_P(ClogPanelChoice, LastFrameBeforeTheClogAndFirstHalfAClogTimeAfter) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, ClogPanelChoice,
     ::testing::Values(
-        ClogPanelCase{"BetweenFrames", 51, 0.1, 0.2347, 0.05, true, 23, 26},
+        ClogPanelCase{"BetweenFrames", 51, 0.1, 0.2347, 0.0, 0.05, true, 23, 26},
         // The frame of the detecting step is written after k_coh = 0: not a clogged one.
-        ClogPanelCase{"OnAFrame", 51, 0.1, 0.24, 0.05, true, 23, 27},
-        ClogPanelCase{"RunEndedBeforeTheRelease", 26, 0.1, 0.2347, 0.05, true, 23, 25},
-        ClogPanelCase{"DetectedAtTheLastFrame", 25, 0.1, 0.24, 0.05, true, 23, 24},
+        ClogPanelCase{"OnAFrame", 51, 0.1, 0.24, 0.0, 0.05, true, 23, 27},
+        ClogPanelCase{"RunEndedBeforeTheRelease", 26, 0.1, 0.2347, 0.0, 0.05, true, 23, 25},
+        ClogPanelCase{"DetectedAtTheLastFrame", 25, 0.1, 0.24, 0.0, 0.05, true, 23, 24},
         // The frame of the opening step shows the outlet open: a clogged one.
-        ClogPanelCase{"OpenedAtTheLastFrameBeforeTheClog", 51, 0.23, 0.2347, 0.05, true, 23, 26},
+        ClogPanelCase{"OpenedAtTheLastFrameBeforeTheClog", 51, 0.23, 0.2347, 0.0, 0.05, true, 23, 26},
         // The frames before the opening show the stopper, not a clog.
-        ClogPanelCase{"NoFrameBetweenTheOpeningAndTheClog", 51, 0.231, 0.2347, 0.05, true, -1, 26},
+        ClogPanelCase{"NoFrameBetweenTheOpeningAndTheClog", 51, 0.231, 0.2347, 0.0, 0.05, true, -1, 26},
         // Ended before a frame after the clog: no released outlet to show.
-        ClogPanelCase{"NoFrameAfterTheClog", 24, 0.1, 0.2347, 0.05, true, 23, -1},
+        ClogPanelCase{"NoFrameAfterTheClog", 24, 0.1, 0.2347, 0.0, 0.05, true, 23, -1},
         // Interrupted in its unclogging test before half a clog_time: its last
         // frame is not the released outlet (the resumed run goes on).
-        ClogPanelCase{"InterruptedBeforeTheRelease", 26, 0.1, 0.2347, 0.05, false, 23, -1}),
+        ClogPanelCase{"InterruptedBeforeTheRelease", 26, 0.1, 0.2347, 0.0, 0.05, false, 23, -1},
+        // Half a clog_time after the end of a 0.02 s ramp: 0.2797 s.
+        ClogPanelCase{"AfterTheRamp", 51, 0.1, 0.2347, 0.02, 0.05, true, 23, 28},
+        ClogPanelCase{"InterruptedInTheRamp", 27, 0.1, 0.2347, 0.02, 0.05, false, 23, -1}),
     [](const ::testing::TestParamInfo<ClogPanelCase>& i) { return std::string(i.param.name); });
 
 TEST(ClogPanelChoice, AnEmptySeriesIsAnError) {
-  EXPECT_THROW(clogging_panels({}, 0.0, 0.1, 0.05, true), std::invalid_argument);
+  EXPECT_THROW(clogging_panels({}, 0.0, 0.1, 0.1, 0.05, true), std::invalid_argument);
 }
 
 // Options the run cannot have are errors naming the option and the range, not

@@ -114,17 +114,22 @@ TEST(Draining, StateRoundTripsExactly) {
   EXPECT_EQ(b.phase(), a.phase());
 }
 
-// The unclogging test (paper Fig. 8): after k_coh = 0 the flow counts as
-// resumed once protocol.unclog_particles more grains (3 by default) are below
-// the floor than at the clog, and the outlet as still clogged once twice
-// protocol.clog_time (0.1 s) has passed without. The protocol is put into the
-// unclogging phase through its state, at a look at t = 0 of a filling at rest:
-// its series has one look at the clog, s seconds ago, with nothing below the
-// floor, and k grains are moved below the floor for this look.
+// The unclogging test (paper Fig. 8): from the clog k_coh falls to 0 over
+// protocol.unclog_ramp (0.02 s); the flow counts as resumed once
+// protocol.unclog_particles more grains (3 by default) are below the floor
+// than at the clog, and the outlet as still clogged once twice
+// protocol.clog_time (0.1 s) has passed without after the ramp, or once it is
+// at rest for protocol.static_hold after the ramp: a clog at rest while
+// cohesion still weakens is not judged. The protocol is put into the
+// unclogging phase through its state, at a look at t = 0 of a filling at rest
+// (which, with static_hold = 0, has been at rest long enough): its series has
+// one look at the clog, s seconds ago, with nothing below the floor, and k
+// grains are moved below the floor for this look.
 struct UnclogCase {
   const char* name;
   int left_since;        // grains below the floor now, less those at the clog
   double since_clog;     // s
+  double static_hold;    // s (protocol.static_hold)
   bool resumed, done;
 };
 
@@ -134,7 +139,7 @@ class UnclogVerdict : public ::testing::TestWithParam<UnclogCase> {};
 
 TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogTime) {
   const UnclogCase& u = GetParam();
-  const Config c = tiny_crater({"protocol.unclog=true"});
+  const Config c = tiny_crater({"protocol.unclog=true", "protocol.static_hold=" + std::to_string(u.static_hold)});
   World w(c.world_settings());
   const auto scene = build_scene(c, w);
   DrainingProtocol p(*scene, c.draining());
@@ -160,10 +165,12 @@ TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogT
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, UnclogVerdict,
-    ::testing::Values(UnclogCase{"ThreeGrainsLeftIsResumed", 3, 0.05, true, false},
-                      UnclogCase{"TwoGrainsLeftIsNot", 2, 0.05, false, false},
-                      UnclogCase{"StillWaitingAfterOneAndAHalfClogTimes", 0, 0.15, false, false},
-                      UnclogCase{"StillCloggedAfterTwoClogTimes", 0, 0.2, false, true}),
+    ::testing::Values(UnclogCase{"ThreeGrainsLeftIsResumed", 3, 0.05, 0.02, true, false},
+                      UnclogCase{"TwoGrainsLeftIsNot", 2, 0.05, 0.02, false, false},
+                      UnclogCase{"StillWaitingOneAndAHalfClogTimesAfterTheRamp", 0, 0.17, 0.02, false, false},
+                      UnclogCase{"StillCloggedTwoClogTimesAfterTheRamp", 0, 0.22, 0.02, false, true},
+                      UnclogCase{"AtRestDuringTheRampIsNotJudged", 0, 0.01, 0.0, false, false},
+                      UnclogCase{"AtRestAfterTheRampIsStillClogged", 0, 0.03, 0.0, false, true}),
     [](const ::testing::TestParamInfo<UnclogCase>& i) { return std::string(i.param.name); });
 
 // Every field of the state is restored, not only those a settling run has
@@ -182,6 +189,7 @@ TEST(Draining, EveryFieldOfTheStateIsRestored) {
   j["opening_time"] = 0.12;
   j["settled_by_criterion"] = true;
   j["clog_time"] = 0.25;
+  j["k_coh_at_clog"] = 2e5;
   j["flow_resumed"] = true;
   j["ended_at_time_limit"] = true;
   j["opening_pairs"] = std::vector<std::pair<int, int>>{{0, 1}, {2, 5}};
@@ -638,6 +646,53 @@ TEST(FrameAnalysis, OpeningAKilledRunForReadingKeepsEveryFrame) {
 
   const polygran::Run resumed = polygran::Run::resume(dir);
   EXPECT_EQ(resumed.series().frame_count(), 1);  // the later frames are superseded
+}
+
+// The unclogging test releases a clog, it does not blow it apart. Cohesion
+// holds its contacts Y A / l_c = k_coh l deep (at 2e5 N/m, 4% of a diameter):
+// switched off at once they spring apart with that elastic energy. Taken to 0
+// over protocol.unclog_ramp (0.02 s, some 20 contact response times) they
+// unload and their energy is damped out: what the grains gain beyond the
+// potential energy of their fall (kinetic energy less its value at the clog,
+// less m g times the drop of every centre, the largest over 0.1 s) stays
+// below a quarter of M g d, the energy that lifts the whole filling by one
+// diameter. Measured: 0.16 M g d at 0.02 s, 0.13 and 0.12 at 0.05 and 0.1 s
+// (the rest, whatever the ramp, is the elastic energy of the filling's weight
+// and the flow's); released at once, 14.5 M g d, the control: more than 5.
+// Returns that largest gain in units of M g d.
+double gain_beyond_the_fall(double ramp) {
+  const Config c = parse_config("", "release", {"crater.box_width=16", "crater.fill_height=6", "crater.outlet_width=5",
+                                                "crater.collect_depth=14", "law.k_coh=2e5", "protocol.unclog=true",
+                                                "protocol.unclog_ramp=" + std::to_string(ramp), "run.max_time=0.6"});
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  DrainingProtocol protocol(*scene, c.draining());
+  while (!protocol.done() && protocol.phase() != DrainPhase::unclogging) {
+    w.step();
+    protocol.after_step(w);
+  }
+  EXPECT_EQ(protocol.phase(), DrainPhase::unclogging) << "the filling did not clog";
+  const Particles& p = w.particles();
+  const std::vector<Vec2> at_clog = p.position;
+  const double energy_at_clog = w.kinetic_energy();
+  const double g = -c.world_settings().gravity.y();
+  double mass = 0.0;
+  for (int i = 0; i < p.size(); ++i) mass += p.mass[i];
+  double most = -1e300;
+  for (int k = 0; k < 50000 && !protocol.done(); ++k) {  // 0.1 s
+    w.step();
+    protocol.after_step(w);
+    if (k % 100 != 0) continue;
+    double fall = 0.0;
+    for (int i = 0; i < p.size(); ++i) fall += p.mass[i] * g * (at_clog[i].y() - p.position[i].y());
+    most = std::max(most, w.kinetic_energy() - energy_at_clog - fall);
+  }
+  return most / (mass * g * scene->diameter);
+}
+
+TEST(Unclogging, ReleasesTheClogWithLittleMoreThanTheEnergyOfItsFall) {
+  EXPECT_LT(gain_beyond_the_fall(0.02), 0.25) << "M g d, k_coh ramped to 0 over 0.02 s";
+  EXPECT_GT(gain_beyond_the_fall(0.0), 5.0) << "M g d, k_coh switched off at once";
 }
 
 }  // namespace
