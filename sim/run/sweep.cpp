@@ -26,15 +26,28 @@ SweepSpec parse_vary(const std::string& argument) {
     throw ConfigError("--vary " + argument + ": expected key=v1,v2,... e.g. law.k_coh=0,1e5,2e5");
   SweepSpec s;
   s.key = argument.substr(0, eq);
-  std::stringstream values(argument.substr(eq + 1));
-  std::string v;
-  while (std::getline(values, v, ',')) {
-    if (v.empty()) continue;
+  // Every item between commas, the last one after a trailing comma included.
+  std::vector<std::string> items;
+  for (std::size_t begin = eq + 1;;) {
+    const auto comma = argument.find(',', begin);
+    items.push_back(argument.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    // Spaces around a value are not part of it (nor of a TOML value): "0, 1"
+    // names the values, folders and rows of "0,1".
+    const auto first = items[k].find_first_not_of(" \t");
+    if (first == std::string::npos)
+      throw ConfigError("--vary " + argument + ": value " + std::to_string(k + 1) + " of " +
+                        std::to_string(items.size()) + (items[k].empty() ? " is empty" : " holds only spaces or tabs") +
+                        "; expected a value between every two commas, none before the first or after the last, "
+                        "e.g. law.k_coh=0,1e5,2e5");
+    const std::string v = items[k].substr(first, items[k].find_last_not_of(" \t") + 1 - first);
     if (std::find(s.values.begin(), s.values.end(), v) != s.values.end())
       throw ConfigError("--vary " + argument + ": the value " + v + " is given twice; expected distinct values");
     s.values.push_back(v);
   }
-  if (s.values.empty()) throw ConfigError("--vary " + argument + ": no values");
   return s;
 }
 
@@ -102,6 +115,60 @@ void write_sweep_table(const fs::path& table, const std::string& key, const std:
   write_file_atomically(table, os.str());
 }
 
+namespace {
+
+// The runs an earlier sweep made in `out`, by folder name: its subfolders
+// holding a config.toml (written as a run starts, before its first step).
+std::vector<std::string> earlier_runs(const fs::path& out) {
+  std::vector<std::string> names;
+  if (fs::is_directory(out))
+    for (const fs::directory_entry& e : fs::directory_iterator(out))
+      if (e.is_directory() && fs::exists(e.path() / "config.toml")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A sweep's table and plots are made of its own runs only: one that would
+// leave out runs already in `out` (a sweep of another key, or of the same key
+// without some of its values) would replace that sweep's table and plots
+// with ones without them. Its runs, named key=value, are the record of the
+// sweep made there (sweep.csv is written only when a sweep ends).
+void check_keeps_earlier_runs(const fs::path& out, const SweepSpec& spec, const std::vector<SweepRun>& runs) {
+  auto join = [](const std::vector<std::string>& items, const std::string& between) {
+    std::string text;
+    for (std::size_t k = 0; k < items.size(); ++k) text += (k == 0 ? "" : between) + items[k];
+    return text;
+  };
+  std::vector<std::string> other_keys, other_runs, left_out, left_out_values;
+  for (const std::string& name : earlier_runs(out)) {
+    if (std::any_of(runs.begin(), runs.end(), [&name](const SweepRun& r) { return r.dir.filename() == name; }))
+      continue;
+    const auto eq = name.find('=');
+    const std::string key = name.substr(0, eq);
+    if (key == spec.key) {
+      left_out.push_back(name);
+      left_out_values.push_back(name.substr(eq + 1));
+      continue;
+    }
+    if (std::find(other_keys.begin(), other_keys.end(), key) == other_keys.end()) other_keys.push_back(key);
+    other_runs.push_back(name);
+  }
+  const std::string vary = "--vary " + spec.key + "=" + join(spec.values, ",");
+  if (!other_runs.empty())
+    throw ConfigError(out.string() + ": holds the runs of a sweep of " + join(other_keys, " and ") + " (" +
+                      join(other_runs, ", ") + "), and " + vary + " is a sweep of " + spec.key +
+                      ", whose table (sweep.csv) and plots would replace that sweep's; expected --vary " +
+                      join(other_keys, "=... or ") + "=... to continue or extend that sweep, or another --out "
+                      "for the sweep of " + spec.key);
+  if (!left_out.empty())
+    throw ConfigError(out.string() + ": holds runs of a sweep of " + spec.key + " that " + vary + " leaves out (" +
+                      join(left_out, ", ") + "): its table (sweep.csv) and plots would be replaced by ones without "
+                      "them; expected --vary with their values too, as their folders write them (" +
+                      join(left_out_values, ", ") + "), or another --out");
+}
+
+}  // namespace
+
 SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
                       const SweepSpec& spec, const fs::path& out, int parallel_runs, const SweepLog& log,
                       const SweepProgress& progress) {
@@ -149,9 +216,11 @@ SweepResult run_sweep(const std::string& config_path, const std::vector<std::str
                         "): a sweep analyses every run, its table (sweep.csv) is made of their metrics; "
                         "expected output.analysis = true (the default) for a sweep");
   result.figures = std::any_of(configs.begin(), configs.end(), [](const Config& c) { return c.boolean("output.figures"); });
-  // Runs of an earlier sweep continue only if they were made with these
-  // settings. All are checked before anything is written, so that a refused
-  // sweep leaves its folder as it was, table included.
+  // The folder of an earlier sweep takes only a sweep that keeps all its runs,
+  // and those continue only if they were made with these settings. All is
+  // checked before anything is written, so that a refused sweep leaves its
+  // folder as it was, table included.
+  check_keeps_earlier_runs(out, spec, result.runs);
   // A new run's scene is built once here too, so that a value the scene
   // refuses (crater.collect_depth leaving no room, say) is refused before
   // any run is spent.

@@ -22,10 +22,12 @@ namespace polygran {
 
 struct SweepSpec {
   std::string key;
-  std::vector<std::string> values;  // TOML values as written on the command line
+  std::vector<std::string> values;  // TOML values as written on the command line, without spaces around them
 };
 
-// Parses "key=v1,v2,..." (validated against the registry when the configs are built).
+// Parses "key=v1,v2,..." (validated against the registry when the configs are
+// built). Spaces around a value are not part of it ("0, 1" is "0,1": the same
+// folders and rows); an empty value (0,,1 or 0,1,) is refused, by position.
 SweepSpec parse_vary(const std::string& argument);
 
 struct SweepRun {
@@ -55,7 +57,10 @@ using SweepProgress = std::function<void(const std::filesystem::path& run_dir, c
 // rejected), then runs them and writes out/sweep.csv; a run that fails is
 // noted in the result, not thrown (the table holds the others). A run folder already
 // there (the sweep run again) must hold a run made with the same settings
-// (else ConfigError): it is continued, or kept if it had finished.
+// (else ConfigError): it is continued, or kept if it had finished. A sweep
+// that would leave out a run already in `out` (one of another key, or a value
+// not asked for now), whose table and plots would replace those of the runs
+// there, is refused (ConfigError) before anything is written.
 SweepResult run_sweep(const std::string& config_path, const std::vector<std::string>& overrides,
                       const SweepSpec& spec, const std::filesystem::path& out, int parallel_runs,
                       const SweepLog& log, const SweepProgress& progress = nullptr);

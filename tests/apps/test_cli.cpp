@@ -115,6 +115,17 @@ frame_interval = 0.01
 figures = false
 )";
 
+// A pile of one row run for a millisecond: a sweep of it takes a moment.
+const char* kTinyPile = R"([run]
+scene = "pile"
+max_time = 0.001
+[pile]
+width = 4
+rows = 1
+[output]
+figures = false
+)";
+
 struct BadInput {
   const char* name;
   const char* toml;
@@ -216,7 +227,16 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"free_particles_placed_one_inside_the_other", "run {config} --out {out}",
                   "[run]\nscene = \"free\"\n[[free.particle]]\ncorners = 15\nradius = 1e-3\ncentre = [0.0, 0.0]\n"
                   "[[free.particle]]\ncorners = 15\nradius = 0.5e-3\ncentre = [0.0, 0.0]\n",
-                  {"the scene cannot start", "inside the other", "k+1-th [[free.particle]]"}}),
+                  {"the scene cannot start", "inside the other", "k+1-th [[free.particle]]"}},
+        // An empty value between commas, or after the last, is named, not dropped.
+        UsageCase{"sweep_value_empty_between_commas", "sweep {config} --vary law.k_coh=0,,1 --out {out}", kTinyPile,
+                  {"--vary law.k_coh=0,,1: value 2 of 3 is empty", "expected a value between every two commas"}},
+        UsageCase{"sweep_value_empty_before_the_first_comma", "sweep {config} --vary law.k_coh=,0,1 --out {out}",
+                  kTinyPile, {"--vary law.k_coh=,0,1: value 1 of 3 is empty"}},
+        UsageCase{"sweep_value_empty_after_the_last_comma", "sweep {config} --vary law.k_coh=0,1, --out {out}",
+                  kTinyPile, {"--vary law.k_coh=0,1,: value 3 of 3 is empty"}},
+        UsageCase{"sweep_value_of_spaces_only", "sweep {config} --vary 'law.k_coh=0, ,1' --out {out}", kTinyPile,
+                  {"--vary law.k_coh=0, ,1: value 2 of 3 holds only spaces or tabs"}}),
     [](const ::testing::TestParamInfo<UsageCase>& i) { return std::string(i.param.name); });
 
 TEST(Cli, HelpExitsWithZero) {
@@ -729,6 +749,73 @@ TEST(Cli, ASweepTableHoldsTheValuesAsTheConfigurationReadThem) {
   EXPECT_EQ(starts, (std::vector<std::string>{"law.k_coh=1_000,law.k_coh=1_000,1000",
                                               "law.k_coh=2_500.5,law.k_coh=2_500.5,2500.5"}))
       << read(out / "sweep.csv");
+}
+
+// Spaces around a sweep's value are not part of it: "0, 1e3" names the runs
+// of "0,1e3", whose folders and rows they are.
+TEST(Cli, SpacesAroundASweepValueAreNotPartOfIt) {
+  const fs::path cfg = write_config("tiny_pile_sweep_spaces", kTinyPile);
+  const fs::path out = scratch("sweep_spaces");
+  const Result r = polygran("sweep " + quote(cfg.string()) + " --vary 'law.k_coh= 0 , 1e3' --out " + quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<std::string> runs;
+  for (const fs::directory_entry& e : fs::directory_iterator(out))
+    if (e.is_directory()) runs.push_back(e.path().filename().string());
+  std::sort(runs.begin(), runs.end());
+  EXPECT_EQ(runs, (std::vector<std::string>{"law.k_coh=0", "law.k_coh=1e3"}));
+  const std::string table = read(out / "sweep.csv");
+  EXPECT_NE(table.find("\nlaw.k_coh=1e3,law.k_coh=1e3,1000,finished,"), std::string::npos) << table;
+  const Result again = polygran("sweep " + quote(cfg.string()) + " --vary law.k_coh=0,1e3 --out " + quote(out.string()));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("law.k_coh=0: kept (already finished)"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("law.k_coh=1e3: kept (already finished)"), std::string::npos) << again.output;
+  EXPECT_EQ(read(out / "sweep.csv"), table);
+}
+
+// A sweep folder holds one sweep, its table and plots made of its runs: a
+// sweep there of another key, or of the same key without some of its values,
+// would replace them with ones without those runs. It is refused before any
+// run starts, the folder as it was; the same sweep again, or with more
+// values, continues it.
+TEST(Cli, ASweepThatWouldLeaveOutTheRunsOfItsFolderIsRefused) {
+  const fs::path cfg = write_config("tiny_pile_sweep_folder", kTinyPile);
+  const fs::path out = scratch("sweep_folder");
+  const std::string sweep = "sweep " + quote(cfg.string()) + " --out " + quote(out.string());
+  const Result first = polygran(sweep + " --vary law.k_coh=0,1e3");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  auto files = [&out]() {
+    std::map<std::string, std::string> contents;
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(out))
+      if (e.is_regular_file()) contents[fs::relative(e.path(), out).string()] = read(e.path());
+    return contents;
+  };
+  const std::map<std::string, std::string> made = files();
+  const Result other_key = polygran(sweep + " --vary law.mu=0.3,0.6");
+  EXPECT_EQ(other_key.exit_code, 2) << other_key.output;
+  EXPECT_NE(other_key.output.find(out.string() + ": holds the runs of a sweep of law.k_coh (law.k_coh=0, "
+                                  "law.k_coh=1e3), and --vary law.mu=0.3,0.6 is a sweep of law.mu"),
+            std::string::npos)
+      << other_key.output;
+  EXPECT_NE(other_key.output.find("expected --vary law.k_coh=... to continue or extend that sweep, or another --out"),
+            std::string::npos)
+      << other_key.output;
+  EXPECT_TRUE(files() == made) << "a refused sweep changed its folder";
+  const Result fewer = polygran(sweep + " --vary law.k_coh=0,2e3");
+  EXPECT_EQ(fewer.exit_code, 2) << fewer.output;
+  EXPECT_NE(fewer.output.find(out.string() + ": holds runs of a sweep of law.k_coh that --vary law.k_coh=0,2e3 "
+                              "leaves out (law.k_coh=1e3)"),
+            std::string::npos)
+      << fewer.output;
+  EXPECT_NE(fewer.output.find("expected --vary with their values too, as their folders write them (1e3)"),
+            std::string::npos)
+      << fewer.output;
+  EXPECT_TRUE(files() == made) << "a refused sweep changed its folder";
+  const Result more = polygran(sweep + " --vary law.k_coh=0,1e3,2e3");
+  ASSERT_EQ(more.exit_code, 0) << more.output;
+  EXPECT_NE(more.output.find("law.k_coh=1e3: kept (already finished)"), std::string::npos) << more.output;
+  const std::string table = read(out / "sweep.csv");
+  for (const std::string row : {"\nlaw.k_coh=0,", "\nlaw.k_coh=1e3,", "\nlaw.k_coh=2e3,"})
+    EXPECT_NE(table.find(row), std::string::npos) << table;
 }
 
 // The thread count asked for leaves no trace in the files: the checkpoint,
