@@ -166,11 +166,14 @@ analysis::MetricList analyze_run(const Run& run) {
     const analysis::PersistenceResult persistence = analysis::persistence(
         p.opening_pairs(), end_pairs, grains, m.labels, m.diameter);
     metrics = analysis::crater_metrics(m, &persistence, &outflow);
-    // After the unclogging test set k_coh to 0 the heaps and contacts are
+    // After the unclogging test took k_coh to 0 the heaps and contacts are
     // those of a dry material, not of the configured k_coh they would be
     // tabulated and plotted under. (The clogged state: the run's final state
-    // with protocol.unclog = false, or a frame before clog_detected_at.)
-    if (w.settings().law.k_coh != run.config().real("law.k_coh")) {
+    // with protocol.unclog = false, or a frame before clog_detected_at.) A
+    // run that ended before its stopper was removed (run.max_time before the
+    // filling came to rest and before protocol.max_settle_time) holds the
+    // closed filling: no crater state either.
+    if (w.settings().law.k_coh != run.config().real("law.k_coh") || p.opening_time() < 0.0) {
       analysis::null_state_metrics(metrics);
       analysis::clear_heaps(m);
     }

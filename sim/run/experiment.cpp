@@ -11,6 +11,10 @@ std::string CraterExperiment::status() const {
     // Printed as words, as the pile's "done (time limit)".
     std::string outcome = to_string(protocol_.outcome());
     std::replace(outcome.begin(), outcome.end(), '_', ' ');
+    // A crater whose stopper was never removed has no crater to measure
+    // (its state metrics are null): said where a sweep's table and the
+    // finish line show the status.
+    if (protocol_.opening_time() < 0.0) outcome += ", before the stopper was removed";
     s += " (" + outcome + ")";
   }
   return s;

@@ -342,11 +342,15 @@ analysis::MetricList metrics_of_finished_run(const Config& c, const ScratchDir& 
 
 // A run that reaches run.max_time while the filling settles never removed the
 // stopper: it has no opening time (null, not a number that reads as a time),
-// no outflow and no heaps.
+// no outflow, no heaps, and no crater state to tabulate: its contacts are the
+// closed filling's, which a sweep's plots would have shown beside the drained
+// craters of the other values (the status says why).
 TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
   const ScratchDir dir("never_opened");
-  const analysis::MetricList m =
-      metrics_of_finished_run(tiny_crater({"run.max_time=0.01", "output.figures=false"}), dir);
+  polygran::Run run = polygran::Run::start(tiny_crater({"run.max_time=0.01", "output.figures=false"}), dir.path());
+  ASSERT_EQ(run.advance(), polygran::Run::Stop::finished);
+  EXPECT_EQ(run.experiment().status(), "done (time limit, before the stopper was removed)");
+  const analysis::MetricList m = analyze_run(run);
   EXPECT_TRUE(value_of(m, "stopper_opened_at").is_null()) << value_of(m, "stopper_opened_at");
   EXPECT_EQ(value_of(m, "time_limit_reached"), true);
   EXPECT_EQ(value_of(m, "settled_before_opening"), false);
@@ -356,8 +360,10 @@ TEST(FrameAnalysis, ARunEndedWhileSettlingHasNoOpeningTime) {
   for (const char* name : {"angle_of_repose_A", "angle_of_repose_B", "angle_of_repose_AB", "angle_fit_A",
                            "base_length_B", "slope_area_A", "raggedness_rms_AB", "heap_C_height"})
     EXPECT_TRUE(value_of(m, name).is_null()) << name << " = " << value_of(m, name);
-  // The filling's contacts are measured all the same.
-  EXPECT_GT(value_of(m, "contact_count").get<double>(), 0.0);
+  for (const char* name : {"contact_count", "contact_length_mean", "contacts_per_particle_ABC",
+                           "contact_persistence_all"})
+    EXPECT_TRUE(value_of(m, name).is_null()) << name << " = " << value_of(m, name);
+  EXPECT_NEAR(value_of(m, "particle_diameter").get<double>(), 1e-3, 1e-15);
 }
 
 // An outlet that clogs before any grain has left the box leaves the filling's
