@@ -456,6 +456,19 @@ void apply_override(Config& c, const std::string& assignment, const std::string&
   c.origin[key] = option + " " + assignment;
 }
 
+// Where a key's value came from, for a message about two keys: its file and
+// line, its --set, or the default.
+std::string value_origin(const Config& c, const std::string& key) {
+  const auto it = c.origin.find(key);
+  return it != c.origin.end() ? it->second : "the default";
+}
+
+// The place a message about keys a and b leads with: where a was given, else
+// where b was, else the configuration file.
+std::string where_either(const Config& c, const std::string& a, const std::string& b) {
+  return c.origin.count(a) ? c.where(a) : c.where(b);
+}
+
 void check_consistency(const Config& c) {
   // Impossible crater geometry is refused before anything is written.
   if (c.text("run.scene") == "crater") {
@@ -482,17 +495,19 @@ void check_consistency(const Config& c) {
   const double dt = c.real("integration.dt");
   for (const char* key : {"output.frame_interval", "protocol.check_interval"})
     if (c.real(key) < dt)
-      throw ConfigError(c.where(key) + ": key '" + key + "' = " + format_number(c.real(key)) +
-                        " is shorter than the time step integration.dt = " + format_number(dt) +
-                        "; expected at least " + format_number(dt) + " s");
+      throw ConfigError(where_either(c, key, "integration.dt") + ": key '" + key + "' = " +
+                        format_number(c.real(key)) + " (" + value_origin(c, key) +
+                        ") is shorter than the time step integration.dt = " + format_number(dt) + " (" +
+                        value_origin(c, "integration.dt") + "); expected at least " + format_number(dt) + " s");
   // The protocol ends the run at its first look at or after run.max_time, at
   // most a check interval late: an interval longer than the run would let it
   // go on far past it (with 1e300 it never stopped).
   if (c.real("protocol.check_interval") > c.real("run.max_time"))
-    throw ConfigError(c.where("protocol.check_interval") + ": key 'protocol.check_interval' = " +
-                      format_number(c.real("protocol.check_interval")) + " is longer than run.max_time = " +
-                      format_number(c.real("run.max_time")) + "; expected at most " +
-                      format_number(c.real("run.max_time")) + " s");
+    throw ConfigError(where_either(c, "protocol.check_interval", "run.max_time") +
+                      ": key 'protocol.check_interval' = " + format_number(c.real("protocol.check_interval")) +
+                      " (" + value_origin(c, "protocol.check_interval") + ") is longer than run.max_time = " +
+                      format_number(c.real("run.max_time")) + " (" + value_origin(c, "run.max_time") +
+                      "); expected at most " + format_number(c.real("run.max_time")) + " s");
   if (c.text("run.scene") != "free" && (!c.free_particles.empty() || !c.free_walls.empty()))
     throw ConfigError(c.source + ": [[free.particle]] and [[free.wall]] tables are read by run.scene = "
                       "\"free\" only, and run.scene is \"" + c.text("run.scene") +

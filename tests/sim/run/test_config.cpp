@@ -63,6 +63,21 @@ TEST(Config, OutOfRangeNamesKeyValueAndRange) {
   expect_all(error_of("[run]\nscene = \"hopper2\"\n"), {"run.scene", "one of", "\"crater\""});
 }
 
+// A check of two keys names where each value came from, and leads with the
+// place of the one that was given: a run.max_time given on the command line
+// was blamed on the file, where neither key was.
+TEST(Config, TwoKeysInConflictNameWhereEachValueCameFrom) {
+  expect_all(error_of("[run]\nseed = 2\n", {"run.max_time=1e-9"}),
+             {"--set run.max_time=1e-9: key 'protocol.check_interval' = 0.001 (the default) is longer than "
+              "run.max_time = 1e-09 (--set run.max_time=1e-9)"});
+  expect_all(error_of("[protocol]\ncheck_interval = 6.0\n"),
+             {"test.toml:2: key 'protocol.check_interval' = 6.0 (test.toml:2) is longer than run.max_time = 5.0 "
+              "(the default)"});
+  expect_all(error_of("", {"integration.dt=0.005"}),
+             {"--set integration.dt=0.005: key 'protocol.check_interval' = 0.001 (the default) is shorter than the "
+              "time step integration.dt = 0.005 (--set integration.dt=0.005)"});
+}
+
 TEST(Config, ImpossibleGeometryIsRefused) {
   expect_all(error_of("[crater]\nbox_width = 20\noutlet_width = 25\n"),
              {"crater.outlet_width", "leaves no floor", "crater.box_width"});
