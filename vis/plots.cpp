@@ -432,7 +432,9 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       }
       ++plotted;
     }
-    if (o.legend && plotted >= 2) {
+    // One line among several series (the others without data, e.g. runs
+    // without modes) still needs its label: which run it is.
+    if (o.legend && (plotted >= 2 || (plotted == 1 && series.size() >= 2))) {
       chart->SetShowLegend(true);
       vtkChartLegend* legend = chart->GetLegend();
       const int legend_font = static_cast<int>(std::lround(0.8 * font));
@@ -570,7 +572,7 @@ Figure plot_persistence(const Table& sweep, const SweepColumns& c, PlotOptions o
   if (o.y_scale == 1 && fractions) o.y_scale = 100;
   if (o.y_label.empty()) o.y_label = "still in contact (%)";
   return sweep_plot(sweep, c.k_coh, {c.persistence}, {"region C"}, o,
-                    "Neighbours at the start still in contact at the end", "still in contact", "%",
+                    "Neighbours at the start still in contact at the end (region C)", "still in contact", "%",
                     {0, fractions ? 1 : 100});
 }
 
@@ -621,7 +623,11 @@ Figure plot_outflow(const std::vector<LabelledTable>& runs, const std::string& t
   default_y_bounds(o, 0, kInf);  // particle counts
   if (o.title.empty()) o.title = "Outflow";
   if (o.x_label.empty()) o.x_label = with_unit("time", t_unit.empty() ? "s" : t_unit);
-  if (o.y_label.empty()) o.y_label = "particles";
+  // One quantity for several runs: the legend names the runs, the axis the quantity.
+  if (o.y_label.empty()) {
+    auto it = ys.size() == 1 ? names.find(base_name(ys[0])) : names.end();
+    o.y_label = it != names.end() ? "particles " + it->second : "particles";
+  }
   return plot_xy(series, o);
 }
 

@@ -59,7 +59,7 @@ struct PlotOptions {
   double print_width_cm = 8.5;
   std::string title, x_label, y_label;
   bool log_x = false, log_y = false;  // non-positive values are left out
-  bool legend = true;                 // only with two or more series
+  bool legend = true;                 // only with two or more series (or one drawn of several)
   enum class Corner { TopLeft, TopRight, BottomLeft, BottomRight, Right };  // Right: centre right
   // Where the legend goes, inset from the axes; where data would lie under
   // it, the corner with the fewest data under it instead.
