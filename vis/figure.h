@@ -44,6 +44,8 @@ struct Figure {
   std::vector<SceneView> views;
   // The labels of the colour bar, bottom to top (empty without one).
   std::vector<std::string> colorbar_labels;
+  // A scene's caption lines as drawn, top to bottom (empty without one).
+  std::vector<std::string> caption_lines;
   // A plot's labelled axis ticks, left to right and bottom to top (empty for
   // scenes).
   std::vector<std::string> x_tick_labels, y_tick_labels;

@@ -632,6 +632,7 @@ Figure SceneFigure::finish() {
   f.image = canvas_->capture();
   f.views = views_;
   f.colorbar_labels = colorbar_labels_;
+  f.caption_lines = caption_lines_;
   return f;
 }
 

@@ -586,12 +586,17 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
   const double d = diameter_for(frame, view);
   vtkPolyData* particles = frame.particles;
   vtkDataArray* region = cell_array(particles, "region");
+  // The caption names the histograms drawn: those with a bar (a region
+  // without grains, C before any has fallen, has only NaN tops).
   std::string hist_names;
-  for (const OutlineHistogram& h : overlay.histograms)
+  bool any_drawn = false;
+  for (const OutlineHistogram& h : overlay.histograms) {
+    if (std::none_of(h.tops.begin(), h.tops.end(), [](double t) { return std::isfinite(t); })) continue;
+    any_drawn = true;
     if (!h.label.empty()) hist_names += (hist_names.empty() ? "" : ", ") + h.label;
+  }
   std::string what = region ? "regions A, B, C" : "shaded by filling layer";
-  if (!overlay.histograms.empty())
-    what += "; outline histogram" + (hist_names.empty() ? std::string() : " of " + hist_names);
+  if (any_drawn) what += "; outline histogram" + (hist_names.empty() ? std::string() : " of " + hist_names);
   // The lines of Eq. 0.2: triangles of the heaps' areas, not fits.
   if (!overlay.slopes.empty()) what += overlay.slopes.size() == 1 ? "; equal-area slope" : "; equal-area slopes";
   SceneFigure fig(o, single_layout(view, o, false, caption_for(frame, o, what)));

@@ -826,6 +826,27 @@ TEST(Crater, RegionsColouredAndHistogramDrawn) {
   }
 }
 
+// The caption names the outline histograms drawn: region C's, all of whose
+// tops are NaN before a grain has fallen, is none of them.
+TEST(Crater, CaptionNamesOnlyTheHistogramsDrawn) {
+  CraterOverlay ov = crater_overlay();
+  ov.histograms.front().label = "A";
+  OutlineHistogram empty_c = ov.histograms.front();
+  empty_c.label = "C";
+  std::fill(empty_c.tops.begin(), empty_c.tops.end(), std::nan(""));
+  ov.histograms.push_back(empty_c);
+  auto caption = [](const Figure& fig) {
+    std::string text;
+    for (const std::string& line : fig.caption_lines) text += line + " ";
+    return text;
+  };
+  const std::string with_a = caption(render_crater(crater_frame(), ov, small(480)));
+  EXPECT_NE(with_a.find("outline histogram of A;"), std::string::npos) << with_a;
+  ov.histograms.erase(ov.histograms.begin());
+  const std::string without = caption(render_crater(crater_frame(), ov, small(480)));
+  EXPECT_EQ(without.find("outline histogram"), std::string::npos) << without;
+}
+
 TEST(Crater, MatchesBaseline) {
   expect_baseline(render_crater(crater_frame(), crater_overlay(), small(480)), "crater");
 }
