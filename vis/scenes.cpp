@@ -378,13 +378,18 @@ Figure render_field(const FrameData& frame, const std::string& array, const Figu
   }
   if (o.range) lo = o.range->first, hi = o.range->second;
   const bool log_scale = o.log_scale;
+  // On a log scale with nothing positive (every grain at rest: kinetic energy
+  // 0) the bar spans log_decades below 1 (of the array's unit), every value
+  // at its open low end.
+  const bool none_positive = log_scale && !o.range && !(min_positive < 1e300);
+  if (none_positive) hi = 1.0;
   if (log_scale && !(lo > 0)) lo = min_positive < 1e300 ? min_positive : hi * 1e-6;
   if (log_scale && !(hi > lo)) hi = lo * 10;
   // Values below a cut lo are drawn in its colour (on a log scale lo > 0
   // and hi > lo here).
   const bool cut = log_scale && !o.range;
   const double log_floor = cut ? std::pow(10.0, std::ceil(std::log10(hi) - 1e-9) - o.log_decades) : 0.0;
-  const bool open_below = cut && lo < log_floor;
+  const bool open_below = cut && (lo < log_floor || none_positive);
   if (open_below) lo = log_floor;
   // Contact numbers on one scale from 0 to at least 6 (the triangular
   // lattice's), so that the colours of two frames or two runs compare and a

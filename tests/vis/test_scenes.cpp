@@ -458,6 +458,26 @@ TEST_P(LogDecades, CutTheScaleBelowTheTopAndMarkTheBound) {
 }
 INSTANTIATE_TEST_SUITE_P(Decades, LogDecades, ::testing::Values(5, 10));
 
+// Every grain at rest (kinetic energy 0, a filling's first frame): nothing
+// to place on a log scale, so the bar spans log_decades below 1 J with every
+// grain at its marked low end, in its colour (the bar had no labels and was
+// drawn in one dark red).
+TEST(Field, ALogScaleOfOnlyZerosIsLabelledAndMarked) {
+  FrameData f = heap_frame(8, 2);
+  std::vector<Particle> ps = test::heap(24, 8, 2, kR);
+  for (Particle& p : ps) p.kinetic_energy = 0.0;
+  f.particles = test::make_particles(ps);
+  FigureOptions o = small(1600);
+  o.log_scale = true;
+  const Figure fig = render_field(f, "kinetic_energy", o);
+  const std::string mark = detail::unicode_text() ? "≤" : "<=";
+  ASSERT_GE(fig.colorbar_labels.size(), 2u);
+  EXPECT_EQ(fig.colorbar_labels.front(), mark + " " + detail::format_number(1e-10, 2));
+  EXPECT_EQ(fig.colorbar_labels.back(), "1");
+  for (const std::size_t k : {std::size_t(0), ps.size() / 2, ps.size() - 1})
+    EXPECT_TRUE(close(at_world(fig, 0, ps[k].x, ps[k].y), palette::viridis(0))) << "grain " << k;
+}
+
 TEST(Field, ALogScaleOfNoDecadeIsAnError) {
   FigureOptions o = small();
   o.log_scale = true;
