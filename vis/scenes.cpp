@@ -683,10 +683,22 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
         top = std::max(top, centers[static_cast<std::size_t>(c)][1]);
         ++n;
       }
-      // Above the region's highest particle by about one letter.
-      if (n > 0)
-        labels.push_back({std::string(1, static_cast<char>('A' + r - 1)), sx / n,
-                          top + 0.5 * d + 1.0 * fig.font() / fig.view(0).pixels_per_metre});
+      if (n == 0) continue;
+      // Above the region's highest particle by about one letter, and clear
+      // of the slope lines across it (a steep slope rises above the heap it
+      // measures, and ran through its letter).
+      const double x = sx / n, letter = 1.5 * fig.font() / fig.view(0).pixels_per_metre;  // m, its height
+      double y = top + 0.5 * d + 1.0 * fig.font() / fig.view(0).pixels_per_metre;
+      for (const OverlayLine& l : overlay.slopes) {
+        const double a = std::max(std::min(l.x0, l.x1), x - 0.5 * letter);
+        const double b = std::min(std::max(l.x0, l.x1), x + 0.5 * letter);
+        if (a > b) continue;
+        auto line_y = [&l](double at) {
+          return l.x1 == l.x0 ? std::max(l.y0, l.y1) : l.y0 + (l.y1 - l.y0) * (at - l.x0) / (l.x1 - l.x0);
+        };
+        y = std::max(y, std::max(line_y(a), line_y(b)) + 0.8 * letter);
+      }
+      labels.push_back({std::string(1, static_cast<char>('A' + r - 1)), x, y});
     }
   }
   const SceneView& v = fig.view(0);
