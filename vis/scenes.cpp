@@ -506,11 +506,14 @@ Figure render_force_chains(const FrameData& frame, const FigureOptions& o) {
   // cohesive pull is the small difference of two forces) are seen at print
   // size; the caption says so.
   constexpr double kMinChainPixels = 1.5;
-  const std::string what = std::string("force chains: line width ") + (detail::unicode_text() ? "∝" : "~") +
-                           " net normal force (" + detail::format_number(o.max_chain_width_d, 2) + " d = " +
-                           detail::format_number(f_ref, 3) + " N, at least " +
-                           detail::format_number(kMinChainPixels, 2) + " px)" +
-                           (tension ? "  |  compression dark, tension vermillion" : "");
+  // Without a force there is no scale to state (a filling's first frame).
+  const std::string what =
+      f_ref > 0 ? std::string("force chains: line width ") + (detail::unicode_text() ? "∝" : "~") +
+                      " net normal force (" + detail::format_number(o.max_chain_width_d, 2) + " d = " +
+                      detail::format_number(f_ref, 3) + " N, at least " +
+                      detail::format_number(kMinChainPixels, 2) + " px)" +
+                      (tension ? "  |  compression dark, tension vermillion" : "")
+                : std::string("force chains: no contact carries a net normal force");
   SceneFigure fig(o, single_layout(view, o, false, caption_for(frame, o, what)));
   const double w_min = kMinChainPixels / fig.view(0).pixels_per_metre;  // m
   add_walls(fig, 0, frame, o);

@@ -594,6 +594,16 @@ TEST(ForceChains, BalancedContactsDrawNothing) {
   EXPECT_GT(chain_thickness(fig, 6e-3, palette::text), 0);
 }
 
+// Without any net normal force there is no width scale to state: the caption
+// says so instead of "0.4 d = 0 N".
+TEST(ForceChains, NoForceStatesNoScale) {
+  const Figure fig = draw_chains({0, 1, 0, -0.1e-3, 0, 0.1e-3, 2.0, 2.0}, {2, 3, 0, 5.9e-3, 0, 6.1e-3, 0.0, 0.0});
+  std::string caption;
+  for (const std::string& line : fig.caption_lines) caption += line + " ";
+  EXPECT_NE(caption.find("no contact carries a net normal force"), std::string::npos) << caption;
+  EXPECT_EQ(caption.find(" N, at least"), std::string::npos) << caption;
+}
+
 // A pull a thousand times weaker than the strongest contact would be a
 // fraction of a pixel wide: it is drawn 1.5 px wide, in its colour, and the
 // strong chain keeps its width.
