@@ -153,13 +153,17 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
           if (panels.clogged < 0)
             return "no frame was written between the stopper's removal at t = " + seconds_text(p.opening_time()) +
                    " and the clog at t = " + clog_at + " (a shorter output.frame_interval writes one)";
-          const std::string off_at = seconds_text(p.cohesion_off_time());
+          const std::string off_at = (p.cohesion_off() ? "reached 0 at t = " : "reaches 0 at t = ") +
+                                     seconds_text(p.cohesion_off_time());
           if (panels.released < 0 && !p.done())
             return "the run was interrupted in its unclogging test, before a frame half a protocol.clog_time "
-                   "after k_coh reached 0 at t = " + off_at + "; resume it";
+                   "after k_coh " + off_at + "; resume it";
+          if (panels.released < 0 && !p.cohesion_off())
+            return "the run ended at t = " + seconds_text(series.back().time) +
+                   " while k_coh was still on its ramp to 0 (protocol.unclog_ramp; it " + off_at +
+                   "): a longer run.max_time draws it";
           if (panels.released < 0)
-            return "no frame was written after the clog at t = " + clog_at +
-                   " (the run stopped before its next frame)";
+            return "no frame was written after k_coh " + off_at + " (the run stopped before its next frame)";
           return "";
         };
         const std::string why_not = clogging_refusal();

@@ -111,7 +111,7 @@ ClogPanels clogging_panels(const std::vector<SeriesEntry>& series, double openin
   for (int k = 0; k < count; ++k)
     if (series[k].time >= opening_time && series[k].time < clog_detected_time) p.clogged = k;
   const double released_at = cohesion_off_time + 0.5 * clog_time;
-  if (run_ended && series[count - 1].time >= clog_detected_time) p.released = count - 1;
+  if (run_ended && series[count - 1].time >= cohesion_off_time) p.released = count - 1;
   for (int k = count - 1; k >= 0 && series[k].time >= released_at; --k) p.released = k;
   return p;
 }

@@ -54,9 +54,10 @@ FrameData load_frame(const SeriesEntry& entry, const std::string& series = {});
 // a `clog_time` (s, the protocol's) after k_coh reached 0 at
 // `cohesion_off_time` (the end of the unclogging test's ramp), when the arch
 // has had time to give way, or, if the run ended sooner (`run_ended`), its
-// last frame when that comes after the detection. Either is -1 when no frame
-// qualifies (frames too far apart, or a run interrupted before then). Throws
-// std::invalid_argument for an empty series.
+// last frame when k_coh was 0 there. Either is -1 when no frame qualifies
+// (frames too far apart, a run that ended while k_coh was still on its ramp,
+// or a run interrupted before then). Throws std::invalid_argument for an
+// empty series.
 struct ClogPanels {
   int clogged = -1;
   int released = -1;

@@ -172,8 +172,9 @@ analysis::MetricList analyze_run(const Run& run) {
     // with protocol.unclog = false, or a frame before clog_detected_at.) A
     // run that ended before its stopper was removed (run.max_time before the
     // filling came to rest and before protocol.max_settle_time) holds the
-    // closed filling: no crater state either.
-    if (w.settings().law.k_coh != run.config().real("law.k_coh") || p.opening_time() < 0.0) {
+    // closed filling: no crater state either. (An interrupted one is still
+    // filling: its contacts are the filling's, as the docs say.)
+    if (w.settings().law.k_coh != run.config().real("law.k_coh") || (p.done() && p.opening_time() < 0.0)) {
       analysis::null_state_metrics(metrics);
       analysis::clear_heaps(m);
     }

@@ -147,7 +147,12 @@ void check_keeps_earlier_runs(const fs::path& out, const SweepSpec& spec, const 
     const std::string key = name.substr(0, eq);
     if (key == spec.key) {
       left_out.push_back(name);
-      left_out_values.push_back(name.substr(eq + 1));
+      // The value as --vary takes it to name that folder again: a number or
+      // flag as its folder writes it (1e3 stays 1e3), a text quoted, from
+      // the run's configuration (its folder's name has the quotes replaced).
+      const ConfigValue v = load_config((out / name / "config.toml").string()).values.at(key);
+      left_out_values.push_back(std::holds_alternative<std::string>(v) ? "\"" + std::get<std::string>(v) + "\""
+                                                                       : name.substr(eq + 1));
       continue;
     }
     if (std::find(other_keys.begin(), other_keys.end(), key) == other_keys.end()) other_keys.push_back(key);
@@ -163,8 +168,8 @@ void check_keeps_earlier_runs(const fs::path& out, const SweepSpec& spec, const 
   if (!left_out.empty())
     throw ConfigError(out.string() + ": holds runs of a sweep of " + spec.key + " that " + vary + " leaves out (" +
                       join(left_out, ", ") + "): its table (sweep.csv) and plots would be replaced by ones without "
-                      "them; expected --vary with their values too, as their folders write them (" +
-                      join(left_out_values, ", ") + "), or another --out");
+                      "them; expected --vary with their values too (" + join(left_out_values, ", ") +
+                      "), or another --out");
 }
 
 }  // namespace

@@ -72,7 +72,9 @@ void DrainingProtocol::after_step(World& world) {
     flow_resumed_ = true;
   if (reached(t, criteria_.max_time, dt)) {
     ended_at_time_limit_ = true;
-    if (phase_ == DrainPhase::unclogging)
+    // An unclogging test cut short before k_coh reached 0 without the flow
+    // resuming has no verdict: the time limit ended it.
+    if (phase_ == DrainPhase::unclogging && (flow_resumed_ || cohesion_off_at_ >= 0.0))
       finish(flow_resumed_ ? DrainOutcome::unclogged : DrainOutcome::still_clogged);
     else
       finish(DrainOutcome::time_limit);
@@ -109,7 +111,7 @@ void DrainingProtocol::after_step(World& world) {
           k_coh_at_clog_ = world.settings().law.k_coh;
           phase_ = DrainPhase::unclogging;
           rest_since_ = -1.0;
-          ramp_cohesion(world, t);
+          if (ramp_cohesion(world, t)) cohesion_off_at_ = t;  // no ramp: off at once
         }
       } else if (above == 0 && rest_for >= criteria_.static_hold) {
         finish(DrainOutcome::drained);
@@ -117,15 +119,20 @@ void DrainingProtocol::after_step(World& world) {
       break;
     }
     case DrainPhase::unclogging: {
-      ramp_cohesion(world, t);
-      // The verdict waits for k_coh = 0: a clog at rest while cohesion is
-      // still weakening has not been given its chance.
-      const bool cohesion_off = t >= cohesion_off_time() - 0.5 * dt;
+      // The verdict waits for k_coh = 0, and its rest and its time count
+      // from there: a clog at rest while cohesion still weakens has not been
+      // given its chance.
+      if (cohesion_off_at_ < 0.0 && ramp_cohesion(world, t)) {
+        cohesion_off_at_ = t;
+        rest_since_ = at_rest ? t : -1.0;
+      }
+      if (cohesion_off_at_ < 0.0) break;
+      const double rest_since_off = rest_since_ < 0 ? 0.0 : t - rest_since_;
       if (flow_resumed_) {
         // Flow resumed; keep draining until static, then report "unclogged".
-        if (cohesion_off && rest_for >= criteria_.static_hold) finish(DrainOutcome::unclogged);
-      } else if (cohesion_off && (rest_for >= criteria_.static_hold ||
-                                  t - cohesion_off_time() >= 2.0 * criteria_.clog_time)) {
+        if (rest_since_off >= criteria_.static_hold) finish(DrainOutcome::unclogged);
+      } else if (rest_since_off >= criteria_.static_hold ||
+                 reached(t, cohesion_off_at_ + 2.0 * criteria_.clog_time, dt)) {
         finish(DrainOutcome::still_clogged);
       }
       break;
@@ -135,13 +142,16 @@ void DrainingProtocol::after_step(World& world) {
   }
 }
 
-void DrainingProtocol::ramp_cohesion(World& world, double t) const {
-  // On the step nearest the ramp's end (or at once, without a ramp) exactly 0.
-  const bool ended = t >= cohesion_off_time() - 0.5 * world.settings().dt;
+bool DrainingProtocol::ramp_cohesion(World& world, double t) const {
+  // At the first look at or after the ramp's end (or at once, without a
+  // ramp) exactly 0.
+  const bool ended = reached(t, clog_time_ + criteria_.unclog_ramp, world.settings().dt);
   const double k_coh = ended ? 0.0 : k_coh_at_clog_ * (1.0 - (t - clog_time_) / criteria_.unclog_ramp);
-  if (k_coh == world.settings().law.k_coh) return;
-  world.settings().law.k_coh = k_coh;
-  world.set_forces_valid(false);  // the next step starts from the forces of the new k_coh
+  if (k_coh != world.settings().law.k_coh) {
+    world.settings().law.k_coh = k_coh;
+    world.set_forces_valid(false);  // the next step starts from the forces of the new k_coh
+  }
+  return ended;
 }
 
 std::string DrainingProtocol::state_json() const {
@@ -154,6 +164,7 @@ std::string DrainingProtocol::state_json() const {
   j["settled_by_criterion"] = settled_by_criterion_;
   j["clog_time"] = clog_time_;
   j["k_coh_at_clog"] = k_coh_at_clog_;
+  j["cohesion_off_at"] = cohesion_off_at_;
   j["flow_resumed"] = flow_resumed_;
   j["ended_at_time_limit"] = ended_at_time_limit_;
   j["opening_pairs"] = opening_pairs_;
@@ -175,6 +186,11 @@ void DrainingProtocol::restore_state(const std::string& text) {
   // A checkpoint of a run made before the ramp set k_coh to 0 at the clog:
   // ramping from 0 keeps it there.
   k_coh_at_clog_ = j.value("k_coh_at_clog", 0.0);
+  // ... and switched it off at the clog.
+  cohesion_off_at_ = j.contains("cohesion_off_at") ? j.at("cohesion_off_at").get<double>()
+                                                   : (phase_ == DrainPhase::settling || phase_ == DrainPhase::draining
+                                                          ? -1.0
+                                                          : clog_time_);
   flow_resumed_ = j.at("flow_resumed").get<bool>();
   ended_at_time_limit_ = j.at("ended_at_time_limit").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();

@@ -64,9 +64,14 @@ class DrainingProtocol {
   double opening_time() const { return opening_time_; }
   bool settled_by_criterion() const { return settled_by_criterion_; }
   double clog_detected_time() const { return clog_time_; }
-  // When the unclogging test has k_coh at 0: unclog_ramp after the clog (once
-  // one was detected).
-  double cohesion_off_time() const { return clog_time_ + criteria_.unclog_ramp; }
+  // When the unclogging test set k_coh to 0: the first look at or after
+  // unclog_ramp past the clog; before then (and -1 before a clog is
+  // detected) the time it will, clog + unclog_ramp.
+  double cohesion_off_time() const {
+    return cohesion_off_at_ >= 0.0 ? cohesion_off_at_ : clog_time_ < 0.0 ? -1.0 : clog_time_ + criteria_.unclog_ramp;
+  }
+  // Whether the unclogging test has k_coh at 0 yet.
+  bool cohesion_off() const { return cohesion_off_at_ >= 0.0; }
   // Since the clog, in the unclogging test: at least unclog_particles more
   // particles have left.
   bool flow_resumed() const { return flow_resumed_; }
@@ -88,8 +93,8 @@ class DrainingProtocol {
   void count(const World& world, int& below, int& above) const;
   void finish(DrainOutcome outcome);
   // In the unclogging test: k_coh at time t on its ramp from k_coh_at_clog_
-  // to 0, set in the World if it changed.
-  void ramp_cohesion(World& world, double t) const;
+  // to 0, set in the World if it changed; true once it is 0.
+  bool ramp_cohesion(World& world, double t) const;
 
   CraterScene scene_;
   DrainingCriteria criteria_;
@@ -104,6 +109,7 @@ class DrainingProtocol {
   double clog_time_ = -1.0;
   int below_at_clog_ = 0;
   double k_coh_at_clog_ = 0.0;    // N/m, the value the unclogging ramp starts from
+  double cohesion_off_at_ = -1.0; // s, the look that set k_coh to 0, or -1
   bool flow_resumed_ = false;
   bool ended_at_time_limit_ = false;
   std::vector<std::pair<int, int>> opening_pairs_;

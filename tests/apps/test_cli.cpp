@@ -806,7 +806,7 @@ TEST(Cli, ASweepThatWouldLeaveOutTheRunsOfItsFolderIsRefused) {
                               "leaves out (law.k_coh=1e3)"),
             std::string::npos)
       << fewer.output;
-  EXPECT_NE(fewer.output.find("expected --vary with their values too, as their folders write them (1e3)"),
+  EXPECT_NE(fewer.output.find("expected --vary with their values too (1e3)"),
             std::string::npos)
       << fewer.output;
   EXPECT_TRUE(files() == made) << "a refused sweep changed its folder";

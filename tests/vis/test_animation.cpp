@@ -74,8 +74,8 @@ TEST(RunFolder, LoadsAFrameWithItsFieldData) {
 
 // The clogging figure's panels: the last frame after the opening and before
 // the clog was detected, and the first at least half a clog_time after k_coh
-// reached 0 (the last frame of a run that ended sooner, if after the
-// detection); -1 where none is.
+// reached 0 (the last frame of a run that ended sooner, if k_coh was 0
+// there); -1 where none is.
 struct ClogPanelCase {
   const char* name;
   int frames;            // at t = 0, 0.01, ... s
@@ -120,7 +120,10 @@ INSTANTIATE_TEST_SUITE_P(
         ClogPanelCase{"InterruptedBeforeTheRelease", 26, 0.1, 0.2347, 0.0, 0.05, false, 23, -1},
         // Half a clog_time after the end of a 0.02 s ramp: 0.2797 s.
         ClogPanelCase{"AfterTheRamp", 51, 0.1, 0.2347, 0.02, 0.05, true, 23, 28},
-        ClogPanelCase{"InterruptedInTheRamp", 27, 0.1, 0.2347, 0.02, 0.05, false, 23, -1}),
+        ClogPanelCase{"InterruptedInTheRamp", 27, 0.1, 0.2347, 0.02, 0.05, false, 23, -1},
+        // Ended (at its time limit) with k_coh still on its ramp: no frame shows it 0.
+        ClogPanelCase{"EndedInTheRamp", 26, 0.1, 0.2347, 0.02, 0.05, true, 23, -1},
+        ClogPanelCase{"EndedSoonAfterTheRamp", 27, 0.1, 0.2347, 0.02, 0.05, true, 23, 26}),
     [](const ::testing::TestParamInfo<ClogPanelCase>& i) { return std::string(i.param.name); });
 
 TEST(ClogPanelChoice, AnEmptySeriesIsAnError) {

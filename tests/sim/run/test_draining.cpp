@@ -115,21 +115,24 @@ TEST(Draining, StateRoundTripsExactly) {
 }
 
 // The unclogging test (paper Fig. 8): from the clog k_coh falls to 0 over
-// protocol.unclog_ramp (0.02 s); the flow counts as resumed once
-// protocol.unclog_particles more grains (3 by default) are below the floor
-// than at the clog, and the outlet as still clogged once twice
-// protocol.clog_time (0.1 s) has passed without after the ramp, or once it is
-// at rest for protocol.static_hold after the ramp: a clog at rest while
-// cohesion still weakens is not judged. The protocol is put into the
-// unclogging phase through its state, at a look at t = 0 of a filling at rest
-// (which, with static_hold = 0, has been at rest long enough): its series has
-// one look at the clog, s seconds ago, with nothing below the floor, and k
-// grains are moved below the floor for this look.
+// protocol.unclog_ramp (0.02 s), reaching it at the first look at or after
+// the ramp's end; the flow counts as resumed once protocol.unclog_particles
+// more grains (3 by default) are below the floor than at the clog, and the
+// outlet as still clogged once twice protocol.clog_time (0.1 s) has passed
+// without since k_coh reached 0, or once the filling has rested for
+// protocol.static_hold since then: a clog at rest while cohesion still
+// weakens is not judged, and that rest does not count. The protocol is put
+// into the unclogging phase through its state, at a look at t = 0.5 s of a
+// filling at rest: its series has one look at the clog, s seconds ago, with
+// nothing below the floor; k_coh reached 0 at the ramp's end if that has
+// passed; the filling has rested for r seconds (r = 0: from this look); and
+// k grains are moved below the floor for this look.
 struct UnclogCase {
   const char* name;
   int left_since;        // grains below the floor now, less those at the clog
   double since_clog;     // s
   double static_hold;    // s (protocol.static_hold)
+  double at_rest_for;    // s
   bool resumed, done;
 };
 
@@ -143,12 +146,16 @@ TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogT
   World w(c.world_settings());
   const auto scene = build_scene(c, w);
   DrainingProtocol p(*scene, c.draining());
+  const double now = 0.5, ramp = c.draining().unclog_ramp;  // before run.max_time (0.6 s)
+  w.set_clock(now, 250000);
   nlohmann::json j = nlohmann::json::parse(p.state_json());
   j["phase"] = static_cast<int>(DrainPhase::unclogging);
-  j["next_check"] = 0.0;
-  j["opening_time"] = -u.since_clog - 0.1;
-  j["clog_time"] = -u.since_clog;
-  j["t"] = std::vector<double>{-u.since_clog};
+  j["next_check"] = now;
+  j["opening_time"] = now - u.since_clog - 0.1;
+  j["clog_time"] = now - u.since_clog;
+  j["cohesion_off_at"] = u.since_clog > ramp + 1e-9 ? now - u.since_clog + ramp : -1.0;
+  j["rest_since"] = u.at_rest_for > 0.0 ? now - u.at_rest_for : -1.0;
+  j["t"] = std::vector<double>{now - u.since_clog};
   j["below"] = std::vector<double>{0};
   j["above"] = std::vector<double>{20};
   p.restore_state(j.dump());
@@ -161,17 +168,46 @@ TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogT
   if (u.done) {
     EXPECT_EQ(p.outcome(), DrainOutcome::still_clogged);
   }
+  EXPECT_EQ(p.cohesion_off(), u.since_clog >= ramp - 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, UnclogVerdict,
-    ::testing::Values(UnclogCase{"ThreeGrainsLeftIsResumed", 3, 0.05, 0.02, true, false},
-                      UnclogCase{"TwoGrainsLeftIsNot", 2, 0.05, 0.02, false, false},
-                      UnclogCase{"StillWaitingOneAndAHalfClogTimesAfterTheRamp", 0, 0.17, 0.02, false, false},
-                      UnclogCase{"StillCloggedTwoClogTimesAfterTheRamp", 0, 0.22, 0.02, false, true},
-                      UnclogCase{"AtRestDuringTheRampIsNotJudged", 0, 0.01, 0.0, false, false},
-                      UnclogCase{"AtRestAfterTheRampIsStillClogged", 0, 0.03, 0.0, false, true}),
+    ::testing::Values(UnclogCase{"ThreeGrainsLeftIsResumed", 3, 0.05, 0.02, 0.0, true, false},
+                      UnclogCase{"TwoGrainsLeftIsNot", 2, 0.05, 0.02, 0.0, false, false},
+                      UnclogCase{"StillWaitingOneAndAHalfClogTimesAfterTheRamp", 0, 0.17, 0.02, 0.0, false, false},
+                      UnclogCase{"StillCloggedTwoClogTimesAfterTheRamp", 0, 0.22, 0.02, 0.0, false, true},
+                      UnclogCase{"AtRestDuringTheRampIsNotJudged", 0, 0.01, 0.0, 0.01, false, false},
+                      UnclogCase{"AtRestAfterTheRampIsStillClogged", 0, 0.03, 0.0, 0.0, false, true},
+                      // At rest through the ramp, which ends at this look: the rest counts from here.
+                      UnclogCase{"AtRestThroughTheRampCountsFromItsEnd", 0, 0.02, 0.01, 0.02, false, false},
+                      UnclogCase{"AtRestForStaticHoldSinceTheRampIsStillClogged", 0, 0.035, 0.01, 0.015, false, true}),
     [](const ::testing::TestParamInfo<UnclogCase>& i) { return std::string(i.param.name); });
+
+// run.max_time inside the ramp, with k_coh not yet 0 and no flow: the test
+// was cut short and has no verdict (time_limit, not still_clogged).
+TEST(Draining, ATimeLimitInTheUnclogRampIsNoVerdict) {
+  const Config c = tiny_crater({"protocol.unclog=true"});
+  World w(c.world_settings());
+  const auto scene = build_scene(c, w);
+  DrainingProtocol p(*scene, c.draining());
+  const double now = 0.6;  // run.max_time
+  w.set_clock(now, 300000);
+  nlohmann::json j = nlohmann::json::parse(p.state_json());
+  j["phase"] = static_cast<int>(DrainPhase::unclogging);
+  j["next_check"] = now;
+  j["opening_time"] = now - 0.2;
+  j["clog_time"] = now - 0.01;
+  j["k_coh_at_clog"] = 1e4;
+  j["t"] = std::vector<double>{now - 0.01};
+  j["below"] = std::vector<double>{0};
+  j["above"] = std::vector<double>{20};
+  p.restore_state(j.dump());
+  p.after_step(w);
+  ASSERT_TRUE(p.done());
+  EXPECT_EQ(p.outcome(), DrainOutcome::time_limit) << to_string(p.outcome());
+  EXPECT_FALSE(p.cohesion_off());
+}
 
 // Every field of the state is restored, not only those a settling run has
 // set: a state in the unclogging phase whose flow resumed, each field given a
@@ -190,6 +226,7 @@ TEST(Draining, EveryFieldOfTheStateIsRestored) {
   j["settled_by_criterion"] = true;
   j["clog_time"] = 0.25;
   j["k_coh_at_clog"] = 2e5;
+  j["cohesion_off_at"] = 0.27;
   j["flow_resumed"] = true;
   j["ended_at_time_limit"] = true;
   j["opening_pairs"] = std::vector<std::pair<int, int>>{{0, 1}, {2, 5}};
