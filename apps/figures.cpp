@@ -58,12 +58,14 @@ vis::CraterOverlay crater_overlay(const analysis::CraterMeasurements& m, vis::Fr
     vis::OutlineHistogram h;
     h.label = label;
     h.base = base;
+    bool any_filled = false;  // a region without grains (C before any fell) has no outline to draw or name
     for (int k = 0; k < p.size(); ++k) {
       h.edges.push_back(p.bin_lo(k));
       h.tops.push_back(p.filled(k) ? std::max(p.top[k], base) : base);
+      any_filled = any_filled || p.filled(k);
     }
     h.edges.push_back(p.x_end());
-    if (!h.tops.empty()) o.histograms.push_back(std::move(h));
+    if (any_filled) o.histograms.push_back(std::move(h));
   };
   histogram(m.profile_A, "A", g.y_floor);
   histogram(m.profile_B, "B", g.y_floor);
