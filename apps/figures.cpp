@@ -217,7 +217,14 @@ std::vector<fs::path> render_run_figures(const fs::path& run_dir, const FigureRe
     const analysis::CraterMeasurements m =
         crater_from_state ? measure_run_crater(*opened) : measure_frame_crater(*opened, index);
     const vis::CraterOverlay overlay = crater_overlay(m, with_regions);
-    save(vis::render_crater(with_regions, overlay, options), "crater" + suffix + ".png");
+    // After the unclogging test the heaps drawn are those of a dry material,
+    // which metrics.json leaves null under the configured k_coh: said so.
+    vis::FigureOptions crater_options = options;
+    const double configured = opened->config().real("law.k_coh");
+    if (std::isfinite(with_regions.k_coh) && with_regions.k_coh != configured)
+      crater_options.caption_text = "after the unclogging test (configured " + vis::k_coh_label(configured) +
+                                    "): not the configured material's heaps, whose metrics are null";
+    save(vis::render_crater(with_regions, overlay, crater_options), "crater" + suffix + ".png");
   }
   if (draw_clogging)
     save(vis::render_clogging(clogged, released, options), "clogging.png");
