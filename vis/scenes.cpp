@@ -690,8 +690,9 @@ Figure render_crater(const FrameData& frame, const CraterOverlay& overlay, const
       // Above the region's highest particle by about one letter, and clear
       // of the slope lines across it (a steep slope rises above the heap it
       // measures, and ran through its letter).
-      const double x = sx / n, letter = 1.5 * fig.font() / fig.view(0).pixels_per_metre;  // m, its height
-      double y = top + 0.5 * d + 1.0 * fig.font() / fig.view(0).pixels_per_metre;
+      const double em = fig.font() / fig.view(0).pixels_per_metre;  // m, the font size
+      const double x = sx / n, letter = 1.5 * em;                  // m, its height
+      double y = top + 0.5 * d + em;
       for (const OverlayLine& l : overlay.slopes) {
         const double a = std::max(std::min(l.x0, l.x1), x - 0.5 * letter);
         const double b = std::min(std::max(l.x0, l.x1), x + 0.5 * letter);

@@ -142,7 +142,7 @@ std::vector<KeySpec> make_registry() {
       real("protocol.unclog_ramp", 0.02, 0.0, kInf, "s",
            "Time over which the unclogging test takes k_coh linearly to 0, a step at each look of the protocol. "
            "Cohesion holds its contacts Y A / l_c = k_coh l deep; switched off at once (0) they spring apart with "
-           "that elastic energy, and at k_coh = 2e5 N/m throw grains out of the clog at up to 1 m/s."),
+           "that elastic energy, and at k_coh = 2e5 N/m threw grains out of the clog at 0.85 m/s."),
       integer("protocol.unclog_particles", 3, 1, 1e9,
               "Particles that must leave after the clog, in the unclogging test, for the flow to count as resumed."),
 

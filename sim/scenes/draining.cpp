@@ -183,14 +183,10 @@ void DrainingProtocol::restore_state(const std::string& text) {
   opening_time_ = j.at("opening_time").get<double>();
   settled_by_criterion_ = j.at("settled_by_criterion").get<bool>();
   clog_time_ = j.at("clog_time").get<double>();
-  // A checkpoint of a run made before the ramp set k_coh to 0 at the clog:
-  // ramping from 0 keeps it there.
+  // A checkpoint of a run made before the ramp set k_coh to 0 at the clog
+  // (-1 before one): ramping from 0 keeps it there.
   k_coh_at_clog_ = j.value("k_coh_at_clog", 0.0);
-  // ... and switched it off at the clog.
-  cohesion_off_at_ = j.contains("cohesion_off_at") ? j.at("cohesion_off_at").get<double>()
-                                                   : (phase_ == DrainPhase::settling || phase_ == DrainPhase::draining
-                                                          ? -1.0
-                                                          : clog_time_);
+  cohesion_off_at_ = j.value("cohesion_off_at", clog_time_);
   flow_resumed_ = j.at("flow_resumed").get<bool>();
   ended_at_time_limit_ = j.at("ended_at_time_limit").get<bool>();
   opening_pairs_ = j.at("opening_pairs").get<std::vector<std::pair<int, int>>>();

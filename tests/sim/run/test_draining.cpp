@@ -140,6 +140,21 @@ void PrintTo(const UnclogCase& c, std::ostream* os) { *os << c.name; }
 
 class UnclogVerdict : public ::testing::TestWithParam<UnclogCase> {};
 
+// The state of p in its unclogging test at a look at `now`: the stopper
+// removed 0.1 s before a clog `since_clog` ago, one look at the clog with
+// nothing below the floor and 20 grains over the outlet.
+nlohmann::json unclogging_state(const DrainingProtocol& p, double now, double since_clog) {
+  nlohmann::json j = nlohmann::json::parse(p.state_json());
+  j["phase"] = static_cast<int>(DrainPhase::unclogging);
+  j["next_check"] = now;
+  j["opening_time"] = now - since_clog - 0.1;
+  j["clog_time"] = now - since_clog;
+  j["t"] = std::vector<double>{now - since_clog};
+  j["below"] = std::vector<double>{0};
+  j["above"] = std::vector<double>{20};
+  return j;
+}
+
 TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogTime) {
   const UnclogCase& u = GetParam();
   const Config c = tiny_crater({"protocol.unclog=true", "protocol.static_hold=" + std::to_string(u.static_hold)});
@@ -148,16 +163,9 @@ TEST_P(UnclogVerdict, FlowResumedAtUnclogParticlesStillCloggedAfterTwiceTheClogT
   DrainingProtocol p(*scene, c.draining());
   const double now = 0.5, ramp = c.draining().unclog_ramp;  // before run.max_time (0.6 s)
   w.set_clock(now, 250000);
-  nlohmann::json j = nlohmann::json::parse(p.state_json());
-  j["phase"] = static_cast<int>(DrainPhase::unclogging);
-  j["next_check"] = now;
-  j["opening_time"] = now - u.since_clog - 0.1;
-  j["clog_time"] = now - u.since_clog;
+  nlohmann::json j = unclogging_state(p, now, u.since_clog);
   j["cohesion_off_at"] = u.since_clog > ramp + 1e-9 ? now - u.since_clog + ramp : -1.0;
   j["rest_since"] = u.at_rest_for > 0.0 ? now - u.at_rest_for : -1.0;
-  j["t"] = std::vector<double>{now - u.since_clog};
-  j["below"] = std::vector<double>{0};
-  j["above"] = std::vector<double>{20};
   p.restore_state(j.dump());
   for (int k = 0; k < u.left_since; ++k)
     w.particles().position[k].y() = scene->geometry.y_floor - 2.0 * scene->diameter;
@@ -193,15 +201,8 @@ TEST(Draining, ATimeLimitInTheUnclogRampIsNoVerdict) {
   DrainingProtocol p(*scene, c.draining());
   const double now = 0.6;  // run.max_time
   w.set_clock(now, 300000);
-  nlohmann::json j = nlohmann::json::parse(p.state_json());
-  j["phase"] = static_cast<int>(DrainPhase::unclogging);
-  j["next_check"] = now;
-  j["opening_time"] = now - 0.2;
-  j["clog_time"] = now - 0.01;
+  nlohmann::json j = unclogging_state(p, now, 0.01);
   j["k_coh_at_clog"] = 1e4;
-  j["t"] = std::vector<double>{now - 0.01};
-  j["below"] = std::vector<double>{0};
-  j["above"] = std::vector<double>{20};
   p.restore_state(j.dump());
   p.after_step(w);
   ASSERT_TRUE(p.done());
