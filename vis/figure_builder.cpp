@@ -1,6 +1,7 @@
 #include "vis/figure_builder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -104,14 +105,112 @@ void style_text(vtkTextProperty* p, int size_px, const Rgb& color, bool bold) {
   p->SetBackgroundOpacity(0);
 }
 
-std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold) {
+std::vector<TextPiece> typeset(const std::string& s) {
+  static const std::string symbol = "k_coh";
+  auto word_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  std::vector<TextPiece> pieces;
+  std::string plain;
+  for (std::size_t i = 0; i < s.size();) {
+    const bool starts = s.compare(i, symbol.size(), symbol) == 0 && (i == 0 || !(word_char(s[i - 1]) || s[i - 1] == '.'));
+    const std::size_t end = i + symbol.size();
+    if (starts && (end == s.size() || !word_char(s[end]))) {
+      plain += "k";
+      pieces.push_back({plain, false});
+      pieces.push_back({"coh", true});
+      plain.clear();
+      i = end;
+    } else {
+      plain += s[i++];
+    }
+  }
+  if (!plain.empty() || pieces.empty()) pieces.push_back({plain, false});
+  return pieces;
+}
+
+int subscript_size(int size_px) { return std::max(6, static_cast<int>(std::lround(0.7 * size_px))); }
+
+// The line box of one string at one size as VTK measures it: {x0, x1, y0, y1}
+// with the bottom-left anchor at the origin; false if no text renderer.
+static bool line_box(const std::string& s, int size_px, bool bold, int box[4]) {
   vtkNew<vtkTextProperty> p;
   style_text(p, size_px, palette::text, bold);
-  int bbox[4] = {0, 0, 0, 0};
   vtkTextRenderer* tr = vtkTextRenderer::GetInstance();
-  if (tr == nullptr || !tr->GetBoundingBox(p, vtkStdString(s), bbox, 72))
+  return tr != nullptr && tr->GetBoundingBox(p, vtkStdString(s), box, 72);
+}
+
+// The font's descent (px) below the baseline at size_px.
+static int text_descent(int size_px, bool bold) {
+  vtkNew<vtkTextProperty> p;
+  style_text(p, size_px, palette::text, bold);
+  vtkTextRenderer::Metrics m;
+  vtkTextRenderer* tr = vtkTextRenderer::GetInstance();
+  if (tr == nullptr || !tr->GetMetrics(p, vtkStdString("Tgyf"), m, 72) || m.Descent[1] == 0)
+    return static_cast<int>(std::lround(0.2 * size_px));
+  return -m.Descent[1];
+}
+
+int subscript_offset(int size_px, bool bold) {
+  const int drop = static_cast<int>(std::lround(0.18 * size_px));
+  return drop + text_descent(subscript_size(size_px), bold) - text_descent(size_px, bold);
+}
+
+// The advance (px) of one piece of plain text: where the next piece starts.
+static int advance(const std::string& s, int size_px, bool bold) {
+  int box[4] = {0, 0, 0, 0};
+  if (!line_box(s, size_px, bold, box)) return static_cast<int>(0.6 * size_px * s.size());
+  return box[1] - box[0];
+}
+
+std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold) {
+  const std::vector<TextPiece> pieces = typeset(s);
+  int box[4] = {0, 0, 0, 0};
+  if (!line_box(pieces.front().text, size_px, bold, box))
     return {static_cast<int>(0.6 * size_px * s.size()), size_px};
-  return {bbox[1] - bbox[0] + 1, bbox[3] - bbox[2] + 1};
+  if (pieces.size() == 1) return {box[1] - box[0] + 1, box[3] - box[2] + 1};
+  int width = 0;
+  for (const TextPiece& p : pieces)
+    width += advance(p.text, p.subscript ? subscript_size(size_px) : size_px, bold);
+  return {width + 1, box[3] - box[2] + 1};
+}
+
+void add_text(vtkRenderer* renderer, const std::string& s, double x, double y, int size_px, const Rgb& color,
+              int hjust, int vjust, bool bold, double orientation) {
+  auto actor = [&](const std::string& text, int size, double ax, double ay, int h, int v) {
+    vtkNew<vtkTextActor> t;
+    t->SetInput(text.c_str());
+    vtkTextProperty* p = t->GetTextProperty();
+    style_text(p, size, color, bold);
+    if (h == 1) p->SetJustificationToCentered();
+    else if (h == 2) p->SetJustificationToRight();
+    else p->SetJustificationToLeft();
+    if (v == 1) p->SetVerticalJustificationToCentered();
+    else if (v == 2) p->SetVerticalJustificationToTop();
+    else p->SetVerticalJustificationToBottom();
+    p->SetOrientation(orientation);
+    t->SetPosition(ax, ay);
+    renderer->AddActor2D(t);
+  };
+  const std::vector<TextPiece> pieces = typeset(s);
+  if (pieces.size() == 1) {
+    actor(s, size_px, x, y, hjust, vjust);
+    return;
+  }
+  // The pieces left to right from the line box's bottom-left corner, each
+  // anchored at the bottom left of its own line box: pieces of one size share
+  // the baseline, a subscript's box lies subscript_offset lower.
+  const std::array<int, 2> extent = text_extent(s, size_px, bold);
+  const double left = -0.5 * hjust * extent[0];
+  const double bottom = vjust == 0 ? 0.0 : vjust == 1 ? -0.5 * extent[1] : -1.0 * extent[1];
+  const int sub = subscript_size(size_px);
+  const double drop = subscript_offset(size_px, bold);
+  const double turn = orientation * M_PI / 180.0, c = std::cos(turn), sn = std::sin(turn);
+  double pen = left;
+  for (const TextPiece& p : pieces) {
+    const int size = p.subscript ? sub : size_px;
+    const double ox = pen, oy = bottom - (p.subscript ? drop : 0.0);
+    actor(p.text, size, x + c * ox - sn * oy, y + sn * ox + c * oy, 0, 0);
+    pen += advance(p.text, size, bold);
+  }
 }
 
 static std::string fixed_significant(double v, int significant) {
@@ -460,19 +559,7 @@ vtkRenderer* SceneFigure::overlay() const { return overlay_; }
 
 void SceneFigure::add_text(const std::string& s, double x, double y, int size_px, const Rgb& color,
                            int hjust, int vjust, bool bold, double orientation) {
-  vtkNew<vtkTextActor> t;
-  t->SetInput(s.c_str());
-  vtkTextProperty* p = t->GetTextProperty();
-  style_text(p, size_px, color, bold);
-  if (hjust == 1) p->SetJustificationToCentered();
-  else if (hjust == 2) p->SetJustificationToRight();
-  else p->SetJustificationToLeft();
-  if (vjust == 1) p->SetVerticalJustificationToCentered();
-  else if (vjust == 2) p->SetVerticalJustificationToTop();
-  else p->SetVerticalJustificationToBottom();
-  p->SetOrientation(orientation);
-  t->SetPosition(x, y);
-  overlay_->AddActor2D(t);
+  detail::add_text(overlay_, s, x, y, size_px, color, hjust, vjust, bold, orientation);
 }
 
 void SceneFigure::add_titles(const std::vector<std::string>& titles) {

@@ -28,8 +28,29 @@ const std::string& font_file();
 bool unicode_text();  // true when font_file() is DejaVu
 
 void style_text(vtkTextProperty* p, int size_px, const Rgb& color, bool bold = false);
-// Width and height in pixels of `s` drawn at size_px.
+
+// Figure text is written as plain strings and typeset where it is drawn: the
+// paper's symbol k_coh becomes k with the subscript "coh". Only the word
+// k_coh is the symbol; a key that contains it (law.k_coh, k_coh_configured)
+// is drawn as written, underscore and all.
+struct TextPiece {
+  std::string text;
+  bool subscript = false;
+};
+std::vector<TextPiece> typeset(const std::string& s);
+// A subscript's font size for text of size_px, and how far (px) the bottom of
+// its line box lies below the bottom of the line's: its baseline lies 0.18 of
+// size_px below the line's. (Every string of one size has the same line box in
+// VTK's FreeType metrics, its bottom the font's descent below the baseline.)
+int subscript_size(int size_px);
+int subscript_offset(int size_px, bool bold = false);
+// Width and height in pixels of `s`, typeset, drawn at size_px.
 std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold = false);
+// `s`, typeset, as 2D text of `renderer` at (x, y) px: hjust/vjust 0 =
+// left/bottom, 1 = centre, 2 = right/top of its line box, turned by
+// `orientation` degrees (counter-clockwise) about that point.
+void add_text(vtkRenderer* renderer, const std::string& s, double x, double y, int size_px, const Rgb& color,
+              int hjust, int vjust, bool bold = false, double orientation = 0);
 
 // 3 significant digits (all the integer digits from 1,000 to 9,999: "5000");
 // from 10,000 and below 0.01 powers of ten as "3.5·10⁵" (or "3.5e5" without Unicode).

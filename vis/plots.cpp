@@ -1,6 +1,7 @@
 #include "vis/plots.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -11,20 +12,22 @@
 
 #include <vtkAxis.h>
 #include <vtkBrush.h>
-#include <vtkChartLegend.h>
 #include <vtkChartXY.h>
+#include <vtkContext2D.h>
+#include <vtkContextItem.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
+#include <vtkObjectFactory.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotPoints.h>
+#include <vtkRect.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkTable.h>
 #include <vtkStringArray.h>
-#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
 #include "vis/figure_builder.h"
@@ -91,6 +94,64 @@ std::string pretty_unit(std::string u) {
 std::string with_unit(const std::string& label, const std::string& unit) {
   return unit.empty() ? label : label + " (" + pretty_unit(unit) + ")";
 }
+
+// The legend: a box with one entry per plotted series, its symbol drawn by
+// the plot itself (vtkPlot::PaintLegend) and its label typeset (the chart's
+// own vtkChartLegend draws labels as plain strings, "k_coh" with its
+// underscore). The box is that of vtkChartLegend: the widest label, the
+// symbol and the padding; rows of the line height plus the padding.
+class TypesetLegend : public vtkContextItem {
+public:
+  static TypesetLegend* New();
+  vtkTypeMacro(TypesetLegend, vtkContextItem)
+  struct Entry {
+    vtkPlot* plot;
+    std::string label;
+  };
+  std::vector<Entry> entries;
+  float x = 0, y = 0;  // lower left corner of the box, px
+  int font = 12, padding = 4, symbol_width = 20;
+
+  // The box's size in px.
+  std::array<int, 2> size() const {
+    int widest = 0;
+    for (const Entry& e : entries) widest = std::max(widest, detail::text_extent(e.label, font)[0]);
+    const int row = detail::text_extent("Tgyf", font)[1];
+    return {widest + 2 * padding + symbol_width, static_cast<int>(entries.size()) * (row + padding) + padding};
+  }
+
+  bool Paint(vtkContext2D* painter) override {
+    const std::array<int, 2> box = size();
+    const int row = detail::text_extent("Tgyf", font)[1];
+    const int sub = detail::subscript_size(font);
+    const int drop = detail::subscript_offset(font);
+    vtkNew<vtkPen> pen;
+    pen->SetColor(180, 180, 180);
+    vtkNew<vtkBrush> brush;
+    brush->SetColor(255, 255, 255, 235);
+    painter->ApplyPen(pen);
+    painter->ApplyBrush(brush);
+    const float x0 = std::floor(x), y0 = std::floor(y);
+    painter->DrawRect(x0, y0, static_cast<float>(box[0]), static_cast<float>(box[1]));
+    vtkNew<vtkTextProperty> normal, subscript;
+    detail::style_text(normal, font, palette::text);
+    detail::style_text(subscript, sub, palette::text);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const float bottom = y0 + box[1] - padding - row - static_cast<float>(i) * (row + padding);
+      vtkRectf symbol(x0 + padding, bottom, static_cast<float>(symbol_width - 3), static_cast<float>(row));
+      entries[i].plot->PaintLegend(painter, symbol, 0);
+      float pen_x = x0 + padding + symbol_width;
+      for (const detail::TextPiece& p : detail::typeset(entries[i].label)) {
+        painter->ApplyTextProp(p.subscript ? subscript.Get() : normal.Get());
+        painter->DrawString(pen_x, p.subscript ? bottom - drop : bottom, p.text);
+        // The next piece starts where this one's line box ends.
+        pen_x += detail::text_extent(p.text, p.subscript ? sub : font)[0] - 1;
+      }
+    }
+    return true;
+  }
+};
+vtkStandardNewMacro(TypesetLegend);
 
 const int kMarkers[] = {vtkPlotPoints::CIRCLE, vtkPlotPoints::SQUARE, vtkPlotPoints::DIAMOND,
                         vtkPlotPoints::PLUS, vtkPlotPoints::CROSS};
@@ -306,7 +367,7 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     if (p.style != PlotSeries::Style::Points) std::sort(p.pts.begin(), p.pts.end());
     prepared.push_back(std::move(p));
   }
-  // A series' legend entry. (vtkChartLegend leaves 3 px between a line
+  // A series' legend entry. (The legend leaves 3 px between a line
   // sample and its label: a space keeps the thick lines off the text.)
   auto legend_label = [](const Prepared& p) { return " " + p.label; };
   const auto xr = axis_range(xlo, xhi, o.log_x, o.x_range, true);
@@ -435,25 +496,17 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     // One line among several series (the others without data, e.g. runs
     // without modes) still needs its label: which run it is.
     if (o.legend && (plotted >= 2 || (plotted == 1 && series.size() >= 2))) {
-      chart->SetShowLegend(true);
-      vtkChartLegend* legend = chart->GetLegend();
-      const int legend_font = static_cast<int>(std::lround(0.8 * font));
-      detail::style_text(legend->GetLabelProperties(), legend_font, palette::text);
-      legend->SetLabelSize(legend_font);
-      legend->GetBrush()->SetColor(255, 255, 255, 235);
-      legend->GetPen()->SetColor(180, 180, 180);
-      legend->SetSymbolWidth(static_cast<int>(std::lround(1.6 * font)));
-      legend->SetPadding(std::max(4, font / 4));
-      // The legend box as vtkChartLegend sizes it (labels, symbol, padding),
-      // placed by us: inset from the axes so that they stay visible, in the
+      vtkNew<TypesetLegend> legend;
+      legend->font = static_cast<int>(std::lround(0.8 * font));
+      legend->symbol_width = static_cast<int>(std::lround(1.6 * font));
+      legend->padding = std::max(4, font / 4);
+      for (vtkIdType k = 0; k < chart->GetNumberOfPlots(); ++k)
+        legend->entries.push_back({chart->GetPlot(k), chart->GetPlot(k)->GetLabel()});
+      // Placed inset from the axes so that they stay visible, in the
       // asked-for place unless data lie under it, else in the corner with
       // the fewest data under it (the preferred one first at a tie).
-      const int pad = std::max(4, font / 4), symbol = static_cast<int>(std::lround(1.6 * font));
-      int widest = 0;
-      for (const Prepared& p : prepared)
-        if (!p.pts.empty()) widest = std::max(widest, detail::text_extent(legend_label(p), legend_font)[0]);
-      const double box_w = widest + 2.0 * pad + symbol;
-      const double box_h = plotted * (detail::text_extent("Tgyf", legend_font)[1] + pad) + pad;
+      const std::array<int, 2> box = legend->size();
+      const double box_w = box[0], box_h = box[1];
       const double x0 = left, y0 = bottom, x1 = W - right, y1 = H - top;
       const double inset = std::max(4.0, font / 3.0);
       using C = PlotOptions::Corner;
@@ -495,19 +548,12 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
         if (n < least) best = c, least = n;
       }
       const auto [bx, by] = origin_of(best);
-      legend->SetHorizontalAlignment(vtkChartLegend::CUSTOM);
-      legend->SetVerticalAlignment(vtkChartLegend::CUSTOM);
-      legend->SetPoint(static_cast<float>(bx), static_cast<float>(by));
+      legend->x = static_cast<float>(bx);
+      legend->y = static_cast<float>(by);
+      view->GetScene()->AddItem(legend);
     }
     auto add_text = [&](const std::string& text, double x, double y, int size, bool bold, double angle) {
-      vtkNew<vtkTextActor> t;
-      t->SetInput(text.c_str());
-      detail::style_text(t->GetTextProperty(), size, palette::text, bold);
-      t->GetTextProperty()->SetJustificationToCentered();
-      t->GetTextProperty()->SetVerticalJustificationToCentered();
-      t->GetTextProperty()->SetOrientation(angle);
-      t->SetPosition(x, y);
-      view->GetRenderer()->AddActor2D(t);
+      detail::add_text(view->GetRenderer(), text, x, y, size, palette::text, 1, 1, bold, angle);
     };
     const double plot_cx = left + 0.5 * (W - left - right), plot_cy = bottom + 0.5 * (H - bottom - top);
     // The font size, from `size` down to 8 px, at which `text` fits in
@@ -526,14 +572,8 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     // reached the collecting floor), rather than look like a failed drawing.
     if (plotted == 0) add_text("no data: every value is null or not finite", plot_cx, plot_cy, font, false, 0);
     if (!o.title.empty()) {
-      vtkNew<vtkTextActor> title;
-      title->SetInput(o.title.c_str());
       const int size = fitted(o.title, static_cast<int>(std::lround(1.05 * font)), W - 2 * margin, true);
-      detail::style_text(title->GetTextProperty(), size, palette::text, true);
-      title->GetTextProperty()->SetJustificationToCentered();
-      title->GetTextProperty()->SetVerticalJustificationToTop();
-      title->SetPosition(0.5 * W, H - margin);
-      view->GetRenderer()->AddActor2D(title);
+      detail::add_text(view->GetRenderer(), o.title, 0.5 * W, H - margin, size, palette::text, 1, 2, true);
     }
     figure.image = canvas.capture();
   }

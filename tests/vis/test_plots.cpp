@@ -1,4 +1,5 @@
 // Plots with VTK's Charts on the off-screen context, and the CSV tables.
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -399,6 +400,78 @@ TEST(Plots, OutflowMatchesBaseline) {
     csv += std::to_string(0.05 * i) + "," + std::to_string(std::min(400.0, 12.0 * i)) + "," +
            std::to_string(std::max(0.0, 300 - 6.0 * i)) + "\n";
   expect_baseline(plot_outflow({{"poly15", parse_csv(csv)}}, "t", {"below", "above"}, small()), "plot_outflow");
+}
+
+// The paper's symbol k_coh is drawn as k with the subscript "coh"; a key
+// that contains it (law.k_coh, k_coh_configured) is drawn as written.
+struct TypesetCase {
+  const char* name;
+  std::string text;
+  std::vector<detail::TextPiece> pieces;
+};
+
+class Typeset : public ::testing::TestWithParam<TypesetCase> {};
+
+TEST_P(Typeset, TheWordKcohIsKWithTheSubscriptCoh) {
+  const std::vector<detail::TextPiece> got = detail::typeset(GetParam().text);
+  const std::vector<detail::TextPiece>& want = GetParam().pieces;
+  ASSERT_EQ(got.size(), want.size()) << GetParam().text;
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    EXPECT_EQ(got[k].text, want[k].text) << GetParam().text << ", piece " << k;
+    EXPECT_EQ(got[k].subscript, want[k].subscript) << GetParam().text << ", piece " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, Typeset,
+    ::testing::Values(
+        TypesetCase{"Caption", "poly15  |  k_coh = 5000 N/m", {{"poly15  |  k", false}, {"coh", true}, {" = 5000 N/m", false}}},
+        TypesetCase{"Alone", "k_coh", {{"k", false}, {"coh", true}}},
+        TypesetCase{"InBrackets", "(k_coh)", {{"(k", false}, {"coh", true}, {")", false}}},
+        TypesetCase{"Twice", "k_coh, k_coh", {{"k", false}, {"coh", true}, {", k", false}, {"coh", true}}},
+        TypesetCase{"AKey", "law.k_coh = 0", {{"law.k_coh = 0", false}}},
+        TypesetCase{"AColumn", "k_coh_configured", {{"k_coh_configured", false}}},
+        TypesetCase{"ALongerWord", "kk_coh2", {{"kk_coh2", false}}},
+        TypesetCase{"Empty", "", {{"", false}}}),
+    [](const ::testing::TestParamInfo<TypesetCase>& i) { return std::string(i.param.name); });
+
+// A typeset line is as wide as its pieces laid end to end, the subscript at
+// its smaller size, narrower than the name written out, and as high as a line
+// of plain text of its size.
+TEST(Typeset, ALineIsItsPiecesEndToEnd) {
+  auto advance = [](const std::string& s, int px) { return detail::text_extent(s, px)[0] - 1; };
+  for (int size : {12, 20, 40}) {
+    const std::array<int, 2> line = detail::text_extent("k_coh = 5 N/m", size);
+    EXPECT_EQ(line[0], advance("k", size) + advance("coh", detail::subscript_size(size)) +
+                           advance(" = 5 N/m", size) + 1)
+        << size << " px";
+    EXPECT_LT(line[0], detail::text_extent("kxcoh = 5 N/m", size)[0]) << size << " px";
+    EXPECT_EQ(line[1], detail::text_extent("k = 5 N/m", size)[1]) << size << " px";
+  }
+}
+
+// k_coh typeset in each place a plot draws text: the title, both axis titles
+// (the y axis's turned by 90 degrees) and the legend.
+TEST(Plots, KcohIsTypesetInTheTitleTheAxesAndTheLegend) {
+  std::vector<PlotSeries> series;
+  for (double k : {5e4, 2e5}) {
+    PlotSeries s;
+    s.label = k_coh_label(k);
+    s.style = PlotSeries::Style::Lines;
+    for (int i = 0; i <= 10; ++i) {
+      s.x.push_back(0.03 * i);
+      s.y.push_back(k * 0.03 * i * 1e-3);  // k_coh l for l in d = 1 mm
+    }
+    series.push_back(s);
+  }
+  PlotOptions o = small();
+  o.title = "Cohesion k_coh l of a contact";
+  o.x_label = "contact length l (d)";
+  o.y_label = "k_coh l (N)";
+  const Figure f = plot_xy(series, o);
+  EXPECT_GT(count_near(f, palette::series(0)), 50);
+  EXPECT_GT(count_near(f, palette::series(1)), 50);
+  expect_baseline(f, "plot_typeset_k_coh");
 }
 
 TEST(Plots, EmptySeriesStillGiveAnImage) {
