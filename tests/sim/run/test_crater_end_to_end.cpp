@@ -120,18 +120,20 @@ TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
   const std::vector<CraterOutcome> wet =
       ensemble("wet", {"law.k_coh=3e4", "analysis.slope_reference=least_squares"}, kSeeds);
   std::vector<double> dry_sides, wet_sides, dry_a_minus_b, dry_c, wet_c;
-  std::vector<double> dry_ragged, wet_ragged;
+  std::vector<double> dry_ragged, wet_ragged, dry_length, wet_length;
   for (const CraterOutcome& o : dry) {
     EXPECT_FALSE(o.clog);
     dry_sides.insert(dry_sides.end(), {o.angle_A, o.angle_B});
     dry_a_minus_b.push_back(o.angle_A - o.angle_B);
     dry_c.push_back(o.angle_C);
     dry_ragged.push_back(o.raggedness);
+    dry_length.push_back(o.contact_length);
   }
   for (const CraterOutcome& o : wet) {
     wet_sides.insert(wet_sides.end(), {o.angle_A, o.angle_B});
     wet_c.push_back(o.angle_C);
     wet_ragged.push_back(o.raggedness);
+    wet_length.push_back(o.contact_length);
   }
   const Sample sides = sample(dry_sides), asymmetry = sample(dry_a_minus_b), below = sample(dry_c),
                cohesive = sample(wet_sides);
@@ -156,6 +158,18 @@ TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
   // contact too, Fig. 11, but region C of this small box holds few grains:
   // contact_persistence_particles_C rose from 0.16 +- 0.045 to 0.26 +- 0.027,
   // 1.8 standard errors, too few seeds to assert.)
+  // Cohesion lengthens the contacts (Fig. 3): at rest a cohesive contact
+  // sinks until Y A / l_c = k_coh l. Measured (2026-12-22): 0.016-0.029 d dry,
+  // 0.079-0.084 d at 3e4 N/m over the six seeds. (It raises the contacts per
+  // particle too, Fig. 9, from 2.10 +- 0.40 to 2.82 +- 0.02: 1.8 standard
+  // errors, too few seeds to assert. Two dry seeds, z = 0.7 and 1.0, were
+  // still in motion at the time limit: in seed 3, 59 of the 95 grains of C
+  // and 9 of the 28 of A and B touched nothing, rolling and bouncing at a
+  // median 3 cm/s, as the law has no rolling resistance.)
+  const Sample length_dry = sample(dry_length), length_wet = sample(wet_length);
+  EXPECT_GT(length_wet.mean - length_dry.mean, 2.0 * std::hypot(length_dry.standard_error, length_wet.standard_error))
+      << "contact_length_mean: dry " << length_dry.mean << " +- " << length_dry.standard_error << " d, cohesive "
+      << length_wet.mean << " +- " << length_wet.standard_error << " d";
   const Sample ragged_dry = sample(dry_ragged), ragged_wet = sample(wet_ragged);
   EXPECT_GT(ragged_wet.mean - ragged_dry.mean, 2.0 * std::hypot(ragged_dry.standard_error, ragged_wet.standard_error))
       << "raggedness_rms_AB: dry " << ragged_dry.mean << " +- " << ragged_dry.standard_error << " d, cohesive "
