@@ -149,28 +149,52 @@ static int text_descent(int size_px, bool bold) {
   return -m.Descent[1];
 }
 
-int subscript_offset(int size_px, bool bold) {
+// How far (px) the bottom of a subscript's line box lies below the line's.
+static int subscript_offset(int size_px, bool bold) {
   const int drop = static_cast<int>(std::lround(0.18 * size_px));
   return drop + text_descent(subscript_size(size_px), bold) - text_descent(size_px, bold);
 }
 
 // The advance (px) of one piece of plain text: where the next piece starts.
+// Taken as the width of its line box less one: over 492 pairs of strings at
+// 8-48 px, two pieces measured so were 1 px off their concatenation 186
+// times, against 342 times with the whole width (FreeType rounds each string).
 static int advance(const std::string& s, int size_px, bool bold) {
   int box[4] = {0, 0, 0, 0};
   if (!line_box(s, size_px, bold, box)) return static_cast<int>(0.6 * size_px * s.size());
   return box[1] - box[0];
 }
 
-std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold) {
+LaidOutText lay_out(const std::string& s, int size_px, bool bold) {
   const std::vector<TextPiece> pieces = typeset(s);
+  LaidOutText out;
   int box[4] = {0, 0, 0, 0};
-  if (!line_box(pieces.front().text, size_px, bold, box))
-    return {static_cast<int>(0.6 * size_px * s.size()), size_px};
-  if (pieces.size() == 1) return {box[1] - box[0] + 1, box[3] - box[2] + 1};
-  int width = 0;
-  for (const TextPiece& p : pieces)
-    width += advance(p.text, p.subscript ? subscript_size(size_px) : size_px, bold);
-  return {width + 1, box[3] - box[2] + 1};
+  if (!line_box(pieces.front().text, size_px, bold, box)) {
+    out.width = static_cast<int>(0.6 * size_px * s.size());
+    out.height = size_px;
+    out.pieces.push_back({s, size_px, 0, 0});
+    return out;
+  }
+  out.height = box[3] - box[2] + 1;
+  if (pieces.size() == 1) {
+    out.width = box[1] - box[0] + 1;
+    out.pieces.push_back({s, size_px, 0, 0});
+    return out;
+  }
+  const int sub = subscript_size(size_px), drop = subscript_offset(size_px, bold);
+  int pen = 0;
+  for (const TextPiece& p : pieces) {
+    const int size = p.subscript ? sub : size_px;
+    out.pieces.push_back({p.text, size, pen, p.subscript ? -drop : 0});
+    pen += advance(p.text, size, bold);
+  }
+  out.width = pen + 1;
+  return out;
+}
+
+std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold) {
+  const LaidOutText t = lay_out(s, size_px, bold);
+  return {t.width, t.height};
 }
 
 void add_text(vtkRenderer* renderer, const std::string& s, double x, double y, int size_px, const Rgb& color,
@@ -190,26 +214,19 @@ void add_text(vtkRenderer* renderer, const std::string& s, double x, double y, i
     t->SetPosition(ax, ay);
     renderer->AddActor2D(t);
   };
-  const std::vector<TextPiece> pieces = typeset(s);
-  if (pieces.size() == 1) {
+  const LaidOutText line = lay_out(s, size_px, bold);
+  if (line.pieces.size() == 1) {
     actor(s, size_px, x, y, hjust, vjust);
     return;
   }
-  // The pieces left to right from the line box's bottom-left corner, each
-  // anchored at the bottom left of its own line box: pieces of one size share
-  // the baseline, a subscript's box lies subscript_offset lower.
-  const std::array<int, 2> extent = text_extent(s, size_px, bold);
-  const double left = -0.5 * hjust * extent[0];
-  const double bottom = vjust == 0 ? 0.0 : vjust == 1 ? -0.5 * extent[1] : -1.0 * extent[1];
-  const int sub = subscript_size(size_px);
-  const double drop = subscript_offset(size_px, bold);
+  // Each piece anchored at the bottom left of its own line box, its offset
+  // from the line box's corner turned with the text.
+  const double left = -0.5 * hjust * line.width;
+  const double bottom = vjust == 0 ? 0.0 : vjust == 1 ? -0.5 * line.height : -1.0 * line.height;
   const double turn = orientation * M_PI / 180.0, c = std::cos(turn), sn = std::sin(turn);
-  double pen = left;
-  for (const TextPiece& p : pieces) {
-    const int size = p.subscript ? sub : size_px;
-    const double ox = pen, oy = bottom - (p.subscript ? drop : 0.0);
-    actor(p.text, size, x + c * ox - sn * oy, y + sn * ox + c * oy, 0, 0);
-    pen += advance(p.text, size, bold);
+  for (const LaidOutText::Piece& p : line.pieces) {
+    const double ox = left + p.dx, oy = bottom + p.dy;
+    actor(p.text, p.size_px, x + c * ox - sn * oy, y + sn * ox + c * oy, 0, 0);
   }
 }
 

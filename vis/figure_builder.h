@@ -38,12 +38,23 @@ struct TextPiece {
   bool subscript = false;
 };
 std::vector<TextPiece> typeset(const std::string& s);
-// A subscript's font size for text of size_px, and how far (px) the bottom of
-// its line box lies below the bottom of the line's: its baseline lies 0.18 of
-// size_px below the line's. (Every string of one size has the same line box in
-// VTK's FreeType metrics, its bottom the font's descent below the baseline.)
+// A subscript's font size for text of size_px.
 int subscript_size(int size_px);
-int subscript_offset(int size_px, bool bold = false);
+// A typeset line laid out at size_px: each piece with its size and its offset
+// (px) from the bottom-left corner of the line box. Pieces of one size share
+// the baseline; a subscript's baseline lies 0.18 of size_px below it. (Every
+// string of one size has the same line box in VTK's FreeType metrics, its
+// bottom the font's descent below the baseline.) width, height: the line box.
+struct LaidOutText {
+  struct Piece {
+    std::string text;
+    int size_px;
+    int dx, dy;
+  };
+  std::vector<Piece> pieces;
+  int width = 0, height = 0;
+};
+LaidOutText lay_out(const std::string& s, int size_px, bool bold = false);
 // Width and height in pixels of `s`, typeset, drawn at size_px.
 std::array<int, 2> text_extent(const std::string& s, int size_px, bool bold = false);
 // `s`, typeset, as 2D text of `renderer` at (x, y) px: hjust/vjust 0 =

@@ -104,27 +104,21 @@ class TypesetLegend : public vtkContextItem {
 public:
   static TypesetLegend* New();
   vtkTypeMacro(TypesetLegend, vtkContextItem)
-  struct Entry {
-    vtkPlot* plot;
-    std::string label;
-  };
-  std::vector<Entry> entries;
-  float x = 0, y = 0;  // lower left corner of the box, px
+  std::vector<vtkPlot*> plots;  // one entry each, labelled by vtkPlot::GetLabel
+  float x = 0, y = 0;           // lower left corner of the box, px
   int font = 12, padding = 4, symbol_width = 20;
 
+  int row_height() const { return detail::text_extent("Tgyf", font)[1]; }
   // The box's size in px.
   std::array<int, 2> size() const {
     int widest = 0;
-    for (const Entry& e : entries) widest = std::max(widest, detail::text_extent(e.label, font)[0]);
-    const int row = detail::text_extent("Tgyf", font)[1];
-    return {widest + 2 * padding + symbol_width, static_cast<int>(entries.size()) * (row + padding) + padding};
+    for (vtkPlot* p : plots) widest = std::max(widest, detail::text_extent(p->GetLabel(), font)[0]);
+    return {widest + 2 * padding + symbol_width, static_cast<int>(plots.size()) * (row_height() + padding) + padding};
   }
 
   bool Paint(vtkContext2D* painter) override {
     const std::array<int, 2> box = size();
-    const int row = detail::text_extent("Tgyf", font)[1];
-    const int sub = detail::subscript_size(font);
-    const int drop = detail::subscript_offset(font);
+    const int row = row_height();
     vtkNew<vtkPen> pen;
     pen->SetColor(180, 180, 180);
     vtkNew<vtkBrush> brush;
@@ -133,19 +127,15 @@ public:
     painter->ApplyBrush(brush);
     const float x0 = std::floor(x), y0 = std::floor(y);
     painter->DrawRect(x0, y0, static_cast<float>(box[0]), static_cast<float>(box[1]));
-    vtkNew<vtkTextProperty> normal, subscript;
-    detail::style_text(normal, font, palette::text);
-    detail::style_text(subscript, sub, palette::text);
-    for (std::size_t i = 0; i < entries.size(); ++i) {
+    vtkNew<vtkTextProperty> text;
+    for (std::size_t i = 0; i < plots.size(); ++i) {
       const float bottom = y0 + box[1] - padding - row - static_cast<float>(i) * (row + padding);
       vtkRectf symbol(x0 + padding, bottom, static_cast<float>(symbol_width - 3), static_cast<float>(row));
-      entries[i].plot->PaintLegend(painter, symbol, 0);
-      float pen_x = x0 + padding + symbol_width;
-      for (const detail::TextPiece& p : detail::typeset(entries[i].label)) {
-        painter->ApplyTextProp(p.subscript ? subscript.Get() : normal.Get());
-        painter->DrawString(pen_x, p.subscript ? bottom - drop : bottom, p.text);
-        // The next piece starts where this one's line box ends.
-        pen_x += detail::text_extent(p.text, p.subscript ? sub : font)[0] - 1;
+      plots[i]->PaintLegend(painter, symbol, 0);
+      for (const detail::LaidOutText::Piece& p : detail::lay_out(plots[i]->GetLabel(), font).pieces) {
+        detail::style_text(text, p.size_px, palette::text);
+        painter->ApplyTextProp(text);
+        painter->DrawString(x0 + padding + symbol_width + p.dx, bottom + p.dy, p.text);
       }
     }
     return true;
@@ -500,8 +490,7 @@ Figure plot_xy(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       legend->font = static_cast<int>(std::lround(0.8 * font));
       legend->symbol_width = static_cast<int>(std::lround(1.6 * font));
       legend->padding = std::max(4, font / 4);
-      for (vtkIdType k = 0; k < chart->GetNumberOfPlots(); ++k)
-        legend->entries.push_back({chart->GetPlot(k), chart->GetPlot(k)->GetLabel()});
+      for (vtkIdType k = 0; k < chart->GetNumberOfPlots(); ++k) legend->plots.push_back(chart->GetPlot(k));
       // Placed inset from the axes so that they stay visible, in the
       // asked-for place unless data lie under it, else in the corner with
       // the fewest data under it (the preferred one first at a tie).

@@ -435,18 +435,31 @@ INSTANTIATE_TEST_SUITE_P(
         TypesetCase{"Empty", "", {{"", false}}}),
     [](const ::testing::TestParamInfo<TypesetCase>& i) { return std::string(i.param.name); });
 
-// A typeset line is as wide as its pieces laid end to end, the subscript at
-// its smaller size, narrower than the name written out, and as high as a line
+// A typeset line: the subscript smaller and lower than the rest, the pieces
+// end to end (each where the one before it ends, to the pixel FreeType rounds
+// each string to), narrower than the name written out and as high as a line
 // of plain text of its size.
-TEST(Typeset, ALineIsItsPiecesEndToEnd) {
-  auto advance = [](const std::string& s, int px) { return detail::text_extent(s, px)[0] - 1; };
+TEST(Typeset, TheSubscriptIsSmallerAndLowerAndThePiecesAbut) {
   for (int size : {12, 20, 40}) {
-    const std::array<int, 2> line = detail::text_extent("k_coh = 5 N/m", size);
-    EXPECT_EQ(line[0], advance("k", size) + advance("coh", detail::subscript_size(size)) +
-                           advance(" = 5 N/m", size) + 1)
-        << size << " px";
-    EXPECT_LT(line[0], detail::text_extent("kxcoh = 5 N/m", size)[0]) << size << " px";
-    EXPECT_EQ(line[1], detail::text_extent("k = 5 N/m", size)[1]) << size << " px";
+    const detail::LaidOutText line = detail::lay_out("k_coh = 5 N/m", size);
+    ASSERT_EQ(line.pieces.size(), 3u) << size << " px";
+    const auto& k = line.pieces[0];
+    const auto& coh = line.pieces[1];
+    const auto& rest = line.pieces[2];
+    EXPECT_EQ(k.size_px, size);
+    EXPECT_EQ(rest.size_px, size);
+    EXPECT_EQ(coh.size_px, detail::subscript_size(size));
+    EXPECT_LT(coh.size_px, size);
+    EXPECT_EQ(k.dy, 0);
+    EXPECT_EQ(rest.dy, 0);
+    EXPECT_LT(coh.dy, 0) << size << " px: the subscript below the line";
+    EXPECT_EQ(k.dx, 0);
+    EXPECT_NEAR(coh.dx, detail::text_extent("k", size)[0], 1) << size << " px";
+    EXPECT_NEAR(rest.dx - coh.dx, detail::text_extent("coh", coh.size_px)[0], 1) << size << " px";
+    EXPECT_NEAR(line.width - rest.dx, detail::text_extent(" = 5 N/m", size)[0], 1) << size << " px";
+    EXPECT_LT(line.width, detail::text_extent("kxcoh = 5 N/m", size)[0]) << size << " px";
+    EXPECT_EQ(line.height, detail::text_extent("k = 5 N/m", size)[1]) << size << " px";
+    EXPECT_EQ(detail::text_extent("k_coh = 5 N/m", size)[0], line.width);
   }
 }
 

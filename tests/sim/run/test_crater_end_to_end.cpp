@@ -158,6 +158,10 @@ TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
   // contact too, Fig. 11, but region C of this small box holds few grains:
   // contact_persistence_particles_C rose from 0.16 +- 0.045 to 0.26 +- 0.027,
   // 1.8 standard errors, too few seeds to assert.)
+  const Sample ragged_dry = sample(dry_ragged), ragged_wet = sample(wet_ragged);
+  EXPECT_GT(ragged_wet.mean - ragged_dry.mean, 2.0 * std::hypot(ragged_dry.standard_error, ragged_wet.standard_error))
+      << "raggedness_rms_AB: dry " << ragged_dry.mean << " +- " << ragged_dry.standard_error << " d, cohesive "
+      << ragged_wet.mean << " +- " << ragged_wet.standard_error << " d";
   // Cohesion lengthens the contacts (Fig. 3): at rest a cohesive contact
   // sinks until Y A / l_c = k_coh l. Measured (2026-12-22): 0.016-0.029 d dry,
   // 0.079-0.084 d at 3e4 N/m over the six seeds. (It raises the contacts per
@@ -170,10 +174,6 @@ TEST(CraterEnsemble, CohesionSteepensSidesThatAreMirrorImagesWhenDry) {
   EXPECT_GT(length_wet.mean - length_dry.mean, 2.0 * std::hypot(length_dry.standard_error, length_wet.standard_error))
       << "contact_length_mean: dry " << length_dry.mean << " +- " << length_dry.standard_error << " d, cohesive "
       << length_wet.mean << " +- " << length_wet.standard_error << " d";
-  const Sample ragged_dry = sample(dry_ragged), ragged_wet = sample(wet_ragged);
-  EXPECT_GT(ragged_wet.mean - ragged_dry.mean, 2.0 * std::hypot(ragged_dry.standard_error, ragged_wet.standard_error))
-      << "raggedness_rms_AB: dry " << ragged_dry.mean << " +- " << ragged_dry.standard_error << " d, cohesive "
-      << ragged_wet.mean << " +- " << ragged_wet.standard_error << " d";
 }
 
 TEST(CraterEndToEnd, NarrowCohesiveOutletClogsAndFlowsAgainWithoutCohesion) {
