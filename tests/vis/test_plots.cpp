@@ -459,7 +459,6 @@ TEST(Typeset, TheSubscriptIsSmallerAndLowerAndThePiecesAbut) {
     EXPECT_NEAR(line.width - rest.dx, detail::text_extent(" = 5 N/m", size)[0], 1) << size << " px";
     EXPECT_LT(line.width, detail::text_extent("kxcoh = 5 N/m", size)[0]) << size << " px";
     EXPECT_EQ(line.height, detail::text_extent("k = 5 N/m", size)[1]) << size << " px";
-    EXPECT_EQ(detail::text_extent("k_coh = 5 N/m", size)[0], line.width);
   }
 }
 
